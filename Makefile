@@ -1,0 +1,75 @@
+# Abrasive dehulling of sorghum and millet in LIGGGHTS: build, test, run.
+#   make          install what is missing, build build/liggghts-abrasion and the meshes
+#   make test     everything CI checks (unit + integration)
+#   make run      the default TADD experiment, to a report
+# Debian packages come from apt, Python packages from PyPI (into build/venv).
+
+SHELL        := /bin/bash
+BUILD        := build
+VENV         := $(BUILD)/venv
+PY           := $(VENV)/bin/python
+LAUNCHER     := $(BUILD)/liggghts-abrasion
+DEB_PACKAGES := liggghts libliggghts-dev openmpi-bin libopenmpi-dev gmsh
+LIGGGHTS_INC := /usr/include/liggghts
+CXX          := mpicxx
+CXXFLAGS     ?= -O2 -g -std=c++11 -Wall -Wno-unused-parameter -Wno-unused-variable -Wno-sign-compare
+FIX_SOURCES  := fix_abrasion/fix_abrasive_wear.cpp fix_abrasion/liggghts_abrasion.cpp
+FIX_HEADERS  := fix_abrasion/fix_abrasive_wear.h fix_abrasion/abrasion_law.h
+
+.PHONY: all deps debs venv build meshes test test-unit test-integration run validate dropin clean
+
+all: build meshes
+
+# --- system and Python dependencies -------------------------------------------------------
+deps: debs venv
+
+debs: $(BUILD)/.debs
+$(BUILD)/.debs:
+	@mkdir -p $(BUILD)
+	@missing=""; for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing Debian packages:$$missing"; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+	@touch $@
+
+venv: $(BUILD)/.venv
+$(BUILD)/.venv: postproc/pyproject.toml
+	@mkdir -p $(BUILD)
+	@[ -x $(PY) ] || python3 -m venv $(VENV)
+	$(VENV)/bin/pip install -q --upgrade pip
+	$(VENV)/bin/pip install -q -e "./postproc[test]"
+	@touch $@
+
+# --- the launcher: Debian's LIGGGHTS plus our styles --------------------------------------
+build: $(LAUNCHER)
+# Debian's libliggghts-dev lacks the generated contact-model style lists that its headers
+# include; our code uses none of those constants, so empty lists are enough to compile.
+STYLE_STUBS := $(foreach m,surface normal tangential cohesion rolling,$(BUILD)/include/style_$(m)_model.h)
+$(STYLE_STUBS):
+	@mkdir -p $(BUILD)/include
+	@echo "/* generated empty: Debian ships no contact-model style lists; none are used here */" > $@
+
+$(LAUNCHER): $(FIX_SOURCES) $(FIX_HEADERS) $(STYLE_STUBS) | $(BUILD)/.debs
+	$(CXX) $(CXXFLAGS) -I$(LIGGGHTS_INC) -I$(BUILD)/include -Ifix_abrasion $(FIX_SOURCES) -o $@ -lliggghts
+
+$(BUILD)/test_abrasion_law: tests/unit/test_abrasion_law.cpp fix_abrasion/abrasion_law.h
+	@mkdir -p $(BUILD)
+	g++ -O1 -g -std=c++11 -Wall -Ifix_abrasion $< -o $@
+
+include meshes/meshes.mk
+
+# --- tests ----------------------------------------------------------------------------------
+test: build meshes $(BUILD)/test_abrasion_law $(BUILD)/.venv
+	$(BUILD)/test_abrasion_law
+	$(PY) -m pytest -q tests
+
+# --- drop-in check: our fix compiled inside the upstream LIGGGHTS source tree ---------------
+dropin: $(BUILD)/.debs
+	bash fix_abrasion/dropin.sh $(BUILD)/dropin
+
+clean:
+	rm -rf $(BUILD)

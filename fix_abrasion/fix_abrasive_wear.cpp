@@ -1,0 +1,635 @@
+/* ----------------------------------------------------------------------
+   fix abrasive/wear: bran removal from spherical grains in a TADD.
+
+   Each update it reads the contact forces LIGGGHTS itself computed this step (walls: the
+   per-contact storage of fix wall/gran 'store_force_contact_stress yes'; grains: the pair
+   style's stored contact forces), keeps only contacts at the Coulomb limit (eq 18: sliding),
+   evaluates the wear law of abrasion_law.h on each, and shrinks the grains at constant density.
+   Doc page: fix_abrasion/doc/fix_abrasive_wear.txt
+------------------------------------------------------------------------- */
+
+#include <math.h>
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <string>
+
+#include "fix_abrasive_wear.h"
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_contact_property_atom.h"
+#include "fix_contact_property_atom_wall.h"
+#include "fix_mesh_surface.h"
+#include "fix_property_atom.h"
+#include "fix_property_global.h"
+#include "fix_wall_gran.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "modify.h"
+#include "pair_gran.h"
+#include "properties.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+
+// Coulomb limit reached when |F_t| >= mu F_n within this relative tolerance: LIGGGHTS clips a
+// sliding contact's tangential force to exactly mu F_n, so only round-off separates the two.
+const double SLIDING_TOLERANCE = 1e-6;
+
+// Version of the global restart record of this fix.
+const double RESTART_VERSION = 1.0;
+
+const char *const KEYWORDS[] = {"wall", "shear_modulus", "model", "per", "curvature", "pair",
+                                "hull", "endosperm", "scale", "min_radius", "every", NULL};
+
+inline double dot3(const double *a, const double *b) { return a[0]*b[0] + a[1]*b[1] + a[2]*b[2]; }
+
+// Tangential part of the slip velocity at a contact, projected off the unit normal n.
+inline double tangential_speed(const double *vrel, const double *n)
+{
+  const double vn = dot3(vrel, n);
+  const double t0 = vrel[0] - vn*n[0], t1 = vrel[1] - vn*n[1], t2 = vrel[2] - vn*n[2];
+  return sqrt(t0*t0 + t1*t1 + t2*t2);
+}
+
+} // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
+  Fix(lmp, narg, arg),
+  pair_on_(true),
+  hull_fraction_(1.0),
+  endosperm_(1.0),
+  scale_(1.0),
+  min_radius_(0.5),
+  every_(1),
+  pair_contacts_(NULL),
+  ntype1_(0),
+  fix_state_(NULL),
+  state_id_(NULL),
+  dv_wall_(NULL),
+  dv_pair_(NULL),
+  nmax_scratch_(0),
+  sliding_local_(0.0),
+  tau_sum_local_(0.0),
+  vector_step_(-1)
+{
+  law_.model = Abrasion::MODEL_CAP;
+  law_.per = Abrasion::PER_DISTANCE;
+  law_.archard_k_over_h = 0.0;
+  for (int k = 0; k < 7; k++) vector_[k] = 0.0;
+
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->fix_error(FLERR, this, "needs per-grain radius and mass (atom_style granular or sphere)");
+
+  // --- keyword cursor ---
+  int iarg = 3;
+  if (iarg >= narg || strcmp(arg[iarg], "wall") != 0)
+    parse_error("expected 'wall' followed by fix wall/gran IDs, got", iarg < narg ? arg[iarg] : "end of line");
+  iarg++;
+  while (iarg < narg && !is_keyword(arg[iarg])) {
+    const int ifix = modify->find_fix(arg[iarg]);
+    if (ifix < 0) parse_error("unknown wall fix ID", arg[iarg]);
+    FixWallGran *wall = dynamic_cast<FixWallGran *>(modify->fix[ifix]);
+    if (!wall || strncmp(modify->fix[ifix]->style, "wall/gran", 9) != 0)
+      parse_error("not a fix wall/gran", arg[iarg]);
+    if (!wall->is_mesh_wall())
+      parse_error("wall is not a mesh wall (need 'mesh n_meshes ... meshes ...')", arg[iarg]);
+    if (!wall->store_force_contact_stress())
+      parse_error("wall fix does not store its contacts: add 'store_force_contact_stress yes' to", arg[iarg]);
+    walls_.push_back(wall);
+    iarg++;
+  }
+  if (walls_.empty()) parse_error("no wall fix ID after", "wall");
+
+  if (iarg >= narg || strcmp(arg[iarg], "shear_modulus") != 0)
+    parse_error("expected 'shear_modulus' with one value per atom type, got", iarg < narg ? arg[iarg] : "end of line");
+  iarg++;
+  while (iarg < narg && !is_keyword(arg[iarg])) {
+    const double g = parse_number("shear_modulus", arg[iarg]);
+    if (g <= 0.0) parse_error("shear_modulus must be > 0 (Pa), got", arg[iarg]);
+    shear_modulus_.push_back(g);
+    iarg++;
+  }
+  if ((int)shear_modulus_.size() != atom->ntypes) {
+    char msg[200];
+    snprintf(msg, sizeof(msg), "shear_modulus needs %d values (one per atom type), got %d",
+             atom->ntypes, (int)shear_modulus_.size());
+    error->fix_error(FLERR, this, msg);
+  }
+
+  bool archard_given = false;
+  while (iarg < narg) {
+    const char *key = arg[iarg];
+    if (strcmp(key, "model") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      if (strcmp(arg[iarg+1], "cap") == 0) {
+        law_.model = Abrasion::MODEL_CAP;
+        iarg += 2;
+      } else if (strcmp(arg[iarg+1], "archard") == 0) {
+        if (iarg + 3 >= narg || is_keyword(arg[iarg+2]) || is_keyword(arg[iarg+3]))
+          parse_error("model archard needs K and H, e.g. 'model archard 1e-4 1e8'; got too few values after", "archard");
+        const double k = parse_number("model archard K", arg[iarg+2]);
+        const double h = parse_number("model archard H", arg[iarg+3]);
+        if (k <= 0.0) parse_error("model archard: K must be > 0, got", arg[iarg+2]);
+        if (h <= 0.0) parse_error("model archard: H must be > 0 (Pa), got", arg[iarg+3]);
+        law_.model = Abrasion::MODEL_ARCHARD;
+        law_.archard_k_over_h = k / h;
+        archard_given = true;
+        iarg += 4;
+      } else parse_error("model must be 'cap' or 'archard', got", arg[iarg+1]);
+    } else if (strcmp(key, "per") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      if (strcmp(arg[iarg+1], "distance") == 0) law_.per = Abrasion::PER_DISTANCE;
+      else if (strcmp(arg[iarg+1], "step") == 0) law_.per = Abrasion::PER_STEP;
+      else parse_error("per must be 'distance' or 'step', got", arg[iarg+1]);
+      iarg += 2;
+    } else if (strcmp(key, "curvature") == 0) {
+      if (iarg + 2 >= narg || is_keyword(arg[iarg+1]) || is_keyword(arg[iarg+2]))
+        parse_error("curvature needs a mesh ID and a signed radius (m); too few values after", key);
+      const double r2 = parse_number("curvature", arg[iarg+2]);
+      if (r2 == 0.0) parse_error("curvature radius must be non-zero (flat meshes need no curvature), got", arg[iarg+2]);
+      bool found = false;
+      for (size_t w = 0; w < walls_.size() && !found; w++)
+        for (int m = 0; m < walls_[w]->n_meshes(); m++)
+          if (strcmp(walls_[w]->mesh_list()[m]->id, arg[iarg+1]) == 0) found = true;
+      if (!found) parse_error("curvature: mesh is not in the walls of this fix", arg[iarg+1]);
+      curvature_mesh_.push_back(arg[iarg+1]);
+      curvature_radius_.push_back(r2);
+      iarg += 3;
+    } else if (strcmp(key, "pair") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      if (strcmp(arg[iarg+1], "yes") == 0) pair_on_ = true;
+      else if (strcmp(arg[iarg+1], "no") == 0) pair_on_ = false;
+      else parse_error("pair must be 'yes' or 'no', got", arg[iarg+1]);
+      iarg += 2;
+    } else if (strcmp(key, "hull") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      hull_fraction_ = parse_number(key, arg[iarg+1]);
+      if (hull_fraction_ <= 0.0 || hull_fraction_ > 1.0) parse_error("hull must be in (0,1], got", arg[iarg+1]);
+      iarg += 2;
+    } else if (strcmp(key, "endosperm") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      endosperm_ = parse_number(key, arg[iarg+1]);
+      if (endosperm_ < 0.0) parse_error("endosperm must be >= 0, got", arg[iarg+1]);
+      iarg += 2;
+    } else if (strcmp(key, "scale") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      scale_ = parse_number(key, arg[iarg+1]);
+      if (scale_ < 0.0) parse_error("scale must be >= 0, got", arg[iarg+1]);
+      iarg += 2;
+    } else if (strcmp(key, "min_radius") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      min_radius_ = parse_number(key, arg[iarg+1]);
+      if (min_radius_ <= 0.0 || min_radius_ >= 1.0) parse_error("min_radius must be in (0,1), got", arg[iarg+1]);
+      iarg += 2;
+    } else if (strcmp(key, "every") == 0) {
+      if (iarg + 1 >= narg) parse_error("missing value after", key);
+      char *end = NULL;
+      const long n = strtol(arg[iarg+1], &end, 10);
+      if (end == arg[iarg+1] || *end != '\0' || n < 1 || n > 1000000000L)
+        parse_error("every must be an integer >= 1, got", arg[iarg+1]);
+      every_ = (int)n;
+      iarg += 2;
+    } else if (strcmp(key, "wall") == 0 || strcmp(key, "shear_modulus") == 0) {
+      parse_error("keyword given twice or out of place (wall and shear_modulus come first):", key);
+    } else {
+      parse_error("unknown keyword", key);
+    }
+  }
+  (void)archard_given;
+
+  // grain-grain contacts: ask the granular pair style to keep its contact forces
+  if (pair_on_) {
+    PairGran *pg = dynamic_cast<PairGran *>(force->pair_match("gran", 0));
+    if (!pg) error->fix_error(FLERR, this, "pair yes needs a granular pair style (pair_style gran ...) defined before this fix; or use 'pair no'");
+    pg->do_store_contact_forces();
+  }
+
+  rad_mass_vary_flag = 1;   // ghosts must see the shrinking radius and mass
+  restart_global = 1;
+  scalar_flag = 1;
+  vector_flag = 1;
+  size_vector = 7;
+  global_freq = 1;
+  extscalar = 0;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = 3;
+  peratom_freq = 1;
+  nevery = 1;               // end_of_step every step; removal itself every 'every_' steps
+
+  state_id_ = new char[strlen(id) + 20];
+  sprintf(state_id_, "abrasive_wear_%s", id);
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixAbrasiveWear::~FixAbrasiveWear()
+{
+  memory->destroy(dv_wall_);
+  memory->destroy(dv_pair_);
+  delete [] state_id_;
+}
+
+/* ----------------------------------------------------------------------
+   per-grain state in a fix property/atom: it migrates with the grain and goes into restarts
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::post_create()
+{
+  fix_state_ = static_cast<FixPropertyAtom *>(
+      modify->find_fix_property(state_id_, "property/atom", "vector", NSTATE, 0, style, false));
+  if (fix_state_) return;
+  const char *fixarg[8 + NSTATE];
+  fixarg[0] = state_id_;
+  fixarg[1] = "all";
+  fixarg[2] = "property/atom";
+  fixarg[3] = state_id_;
+  fixarg[4] = "vector";
+  fixarg[5] = "yes";   // restart
+  fixarg[6] = "no";    // communicate ghost
+  fixarg[7] = "no";    // communicate rev
+  for (int k = 0; k < NSTATE; k++) fixarg[8 + k] = "0.";
+  fix_state_ = modify->add_fix_property_atom(8 + NSTATE, const_cast<char **>(fixarg), style);
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixAbrasiveWear::setmask()
+{
+  return END_OF_STEP;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixAbrasiveWear::init()
+{
+  fix_state_ = static_cast<FixPropertyAtom *>(
+      modify->find_fix_property(state_id_, "property/atom", "vector", NSTATE, 0, style));
+
+  const int max_type = atom->get_properties()->max_type();
+  ntype1_ = max_type + 1;
+
+  FixPropertyGlobal *nu = static_cast<FixPropertyGlobal *>(
+      modify->find_fix_property("poissonsRatio", "property/global", "peratomtype", max_type, 0, style));
+  FixPropertyGlobal *mu = static_cast<FixPropertyGlobal *>(
+      modify->find_fix_property("coefficientFriction", "property/global", "peratomtypepair", max_type, max_type, style));
+
+  own_compliance_.assign(ntype1_, 0.0);
+  for (int t = 1; t <= atom->ntypes; t++) {
+    const double poisson = nu->compute_vector(t - 1);
+    if (poisson < 0.0 || poisson >= 1.0) {
+      char msg[200];
+      snprintf(msg, sizeof(msg), "poissonsRatio of atom type %d is %g; the wear law needs 0 <= nu < 1", t, poisson);
+      error->fix_error(FLERR, this, msg);
+    }
+    own_compliance_[t] = Abrasion::compliance(shear_modulus_[t - 1], poisson);
+  }
+  friction_.assign(ntype1_ * ntype1_, 0.0);
+  for (int i = 1; i <= max_type; i++)
+    for (int j = 1; j <= max_type; j++)
+      friction_[i * ntype1_ + j] = mu->compute_array(i - 1, j - 1);
+
+  meshes_.clear();
+  for (size_t w = 0; w < walls_.size(); w++) {
+    if (modify->find_fix(walls_[w]->id) < 0)
+      error->fix_error(FLERR, this, "a wall fix of this fix was deleted (unfix); define the fix anew");
+    for (int m = 0; m < walls_[w]->n_meshes(); m++) {
+      AbrasiveMesh am;
+      am.mesh = walls_[w]->mesh_list()[m];
+      am.contacts = am.mesh->meshforceContactStress();
+      if (!am.contacts)
+        error->fix_error(FLERR, this, "mesh has no stored contacts; use store_force_contact_stress yes in its wall fix:", am.mesh->id);
+      am.wall_type = am.mesh->atomTypeWall();
+      am.curvature = 0.0;
+      for (size_t c = 0; c < curvature_mesh_.size(); c++)
+        if (strcmp(curvature_mesh_[c].c_str(), am.mesh->id) == 0) am.curvature = 1.0 / curvature_radius_[c];
+      meshes_.push_back(am);
+    }
+  }
+
+  pair_contacts_ = NULL;
+  if (pair_on_) {
+    PairGran *pg = dynamic_cast<PairGran *>(force->pair_match("gran", 0));
+    if (!pg || !pg->fix_contact_forces())
+      error->fix_error(FLERR, this, "pair yes: the granular pair style keeps no contact forces (was the pair style replaced after this fix?)");
+    pair_contacts_ = pg->fix_contact_forces();
+    if (force->newton_pair)
+      error->fix_error(FLERR, this, "pair yes needs 'newton off' (each grain's contacts must be stored on its own process)");
+  }
+
+  // a grain larger than a concave wall cannot touch it at one point: say so before running
+  for (size_t k = 0; k < meshes_.size(); k++) {
+    if (meshes_[k].curvature >= 0.0) continue;
+    double rmax = 0.0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & groupbit) && atom->radius[i] > rmax) rmax = atom->radius[i];
+    double rmax_all = 0.0;
+    MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (Abrasion::effective_radius(rmax_all, meshes_[k].curvature) <= 0.0) {
+      char msg[300];
+      snprintf(msg, sizeof(msg), "curvature of mesh %s: radius %g m is smaller than a grain (radius %g m)",
+               meshes_[k].mesh->id, -1.0 / meshes_[k].curvature, rmax_all);
+      error->fix_error(FLERR, this, msg);
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixAbrasiveWear::setup(int)
+{
+  array_atom = fix_state_->array_atom;
+  seen_grains(fix_state_->array_atom);
+  vector_step_ = -1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixAbrasiveWear::end_of_step()
+{
+  double **state = fix_state_->array_atom;
+  array_atom = state;   // property/atom may have grown its array this step
+  seen_grains(state);
+  if (update->ntimestep % every_ != 0) return;
+
+  const int nlocal = atom->nlocal;
+  if (nlocal > nmax_scratch_) {
+    nmax_scratch_ = atom->nmax;
+    memory->destroy(dv_wall_);
+    memory->destroy(dv_pair_);
+    memory->create(dv_wall_, nmax_scratch_, "abrasive/wear:dv_wall");
+    memory->create(dv_pair_, nmax_scratch_, "abrasive/wear:dv_pair");
+  }
+  for (int i = 0; i < nlocal; i++) dv_wall_[i] = dv_pair_[i] = 0.0;
+  sliding_local_ = tau_sum_local_ = 0.0;
+
+  const double dt_slip = update->dt * every_;
+  abrade_on_walls(state, dt_slip);
+  if (pair_contacts_) abrade_on_grains(state, dt_slip);
+  shrink_grains(state);
+  vector_step_ = -1;
+}
+
+/* ----------------------------------------------------------------------
+   a grain is "first seen" when its initial radius is still 0: inserted, created or read
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::seen_grains(double **state)
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || state[i][RADIUS0] > 0.0) continue;
+    state[i][RADIUS0] = atom->radius[i];
+    state[i][MASS0] = atom->rmass[i];
+    state[i][HULL_LEFT] = hull_fraction_ * atom->rmass[i];
+    state[i][REMOVED] = 0.0;
+    state[i][REMOVED_PAIR] = 0.0;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   grain-wall contacts: stored per (grain, triangle) as force on the grain,
+   vector from contact point to grain centre, surface velocity of the wall there
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::abrade_on_walls(double **state, double dt_slip)
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  const int *type = atom->type;
+  const double *radius = atom->radius;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  const double steps = every_;
+
+  for (size_t k = 0; k < meshes_.size(); k++) {
+    FixContactPropertyAtomWall *contacts = meshes_[k].contacts;
+    const int jtype = meshes_[k].wall_type;
+    const double curvature = meshes_[k].curvature;
+    for (int i = 0; i < nlocal; i++) {
+      const int ncontacts = contacts->n_partner(i);
+      if (ncontacts == 0 || !(mask[i] & groupbit)) continue;
+      const double mu = friction_[type[i] * ntype1_ + jtype];
+      const double c_own = own_compliance_[type[i]];
+      const double r_eff = Abrasion::effective_radius(radius[i], curvature);
+      if (r_eff <= 0.0) continue;
+      for (int p = 0; p < ncontacts; p++) {
+        const double *h = contacts->contacthistory(i, p);   // fx fy fz, delta, v_wall
+        const double dist = sqrt(dot3(&h[3], &h[3]));
+        if (dist <= 0.0) continue;
+        const double n[3] = {h[3] / dist, h[4] / dist, h[5] / dist};
+        const double fn = dot3(h, n);
+        if (fn <= 0.0) continue;
+        const double ft[3] = {h[0] - fn*n[0], h[1] - fn*n[1], h[2] - fn*n[2]};
+        const double ft_mag = sqrt(dot3(ft, ft));
+        if (ft_mag < mu * fn * (1.0 - SLIDING_TOLERANCE)) continue;   // sticking: no abrasion
+        // contact point at -dist n from the centre; slip = grain surface velocity - wall velocity
+        const double *w = omega[i];
+        const double vrel[3] = {
+          v[i][0] - dist * (w[1]*n[2] - w[2]*n[1]) - h[6],
+          v[i][1] - dist * (w[2]*n[0] - w[0]*n[2]) - h[7],
+          v[i][2] - dist * (w[0]*n[1] - w[1]*n[0]) - h[8]};
+        const double slip = tangential_speed(vrel, n) * dt_slip;
+        double a = 0.0;
+        dv_wall_[i] += Abrasion::volume_removed(law_, fn, c_own, c_own, radius[i], r_eff, slip, steps, &a);
+        sliding_local_ += 1.0;
+        if (a > 0.0) tau_sum_local_ += ft_mag / (Abrasion::PI * a * a);
+      }
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   grain-grain contacts: stored by the pair style per (grain, partner tag) as force on the grain;
+   each grain loses its own compliance share of the deformation
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::abrade_on_grains(double **state, double dt_slip)
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  const int *type = atom->type;
+  const double *radius = atom->radius;
+  double **x = atom->x;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  const double steps = every_;
+  FixContactPropertyAtom *contacts = pair_contacts_;
+
+  for (int i = 0; i < nlocal; i++) {
+    const int ncontacts = contacts->n_partner(i);
+    if (ncontacts == 0 || !(mask[i] & groupbit)) continue;
+    const double c_own = own_compliance_[type[i]];
+    for (int p = 0; p < ncontacts; p++) {
+      int j = atom->map(contacts->partner(i, p));
+      if (j < 0) continue;
+      j = domain->closest_image(i, j);
+      const double *f = contacts->contacthistory(i, p);   // force on i, torque on i
+      const double d[3] = {x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]};
+      const double dist = sqrt(dot3(d, d));
+      if (dist <= 0.0) continue;
+      const double n[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+      const double fn = dot3(f, n);
+      if (fn <= 0.0) continue;
+      const double ft[3] = {f[0] - fn*n[0], f[1] - fn*n[1], f[2] - fn*n[2]};
+      const double ft_mag = sqrt(dot3(ft, ft));
+      const double mu = friction_[type[i] * ntype1_ + type[j]];
+      if (ft_mag < mu * fn * (1.0 - SLIDING_TOLERANCE)) continue;
+      // contact point splits the overlap evenly: distance ci from i, cj from j
+      const double overlap = radius[i] + radius[j] - dist;
+      const double ci = radius[i] - 0.5 * overlap, cj = radius[j] - 0.5 * overlap;
+      const double *wi = omega[i], *wj = omega[j];
+      const double vrel[3] = {
+        v[i][0] - v[j][0] - ci * (wi[1]*n[2] - wi[2]*n[1]) - cj * (wj[1]*n[2] - wj[2]*n[1]),
+        v[i][1] - v[j][1] - ci * (wi[2]*n[0] - wi[0]*n[2]) - cj * (wj[2]*n[0] - wj[0]*n[2]),
+        v[i][2] - v[j][2] - ci * (wi[0]*n[1] - wi[1]*n[0]) - cj * (wj[0]*n[1] - wj[1]*n[0])};
+      const double slip = tangential_speed(vrel, n) * dt_slip;
+      const double c_sum = c_own + own_compliance_[type[j]];
+      const double r_eff = radius[i] * radius[j] / (radius[i] + radius[j]);
+      double a = 0.0;
+      dv_pair_[i] += Abrasion::volume_removed(law_, fn, c_own, c_sum, radius[i], r_eff, slip, steps, &a);
+      sliding_local_ += 1.0;
+      if (a > 0.0) tau_sum_local_ += ft_mag / (Abrasion::PI * a * a);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   remove the mass, hull first, and shrink each grain at its own constant density
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::shrink_grains(double **state)
+{
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  const double min_mass_fraction = min_radius_ * min_radius_ * min_radius_;
+
+  for (int i = 0; i < nlocal; i++) {
+    const double dv = dv_wall_[i] + dv_pair_[i];
+    if (dv <= 0.0 || !(mask[i] & groupbit)) continue;
+    double *s = state[i];
+    const double r0 = s[RADIUS0], m0 = s[MASS0];
+    const double density = m0 / (4.0 / 3.0 * Abrasion::PI * r0 * r0 * r0);
+    const double wanted = scale_ * density * dv;
+    const double dm = Abrasion::mass_removed(wanted, endosperm_, rmass[i], min_mass_fraction * m0, &s[HULL_LEFT]);
+    if (dm <= 0.0) continue;
+    s[REMOVED] += dm;
+    s[REMOVED_PAIR] += dm * dv_pair_[i] / dv;
+    rmass[i] -= dm;
+    radius[i] = r0 * cbrt(rmass[i] / m0);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixAbrasiveWear::reduce_vector()
+{
+  if (vector_step_ == update->ntimestep) return;
+  double **state = fix_state_->array_atom;
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask;
+  // removed, initial mass, removed by grains, sliding, tau sum, grains, grains without hull
+  double local[7] = {0.0, 0.0, 0.0, sliding_local_, tau_sum_local_, 0.0, 0.0};
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit) || state[i][RADIUS0] <= 0.0) continue;
+    local[0] += state[i][REMOVED];
+    local[1] += state[i][MASS0];
+    local[2] += state[i][REMOVED_PAIR];
+    local[5] += 1.0;
+    if (state[i][HULL_LEFT] <= 0.0) local[6] += 1.0;
+  }
+  double all[7];
+  MPI_Allreduce(local, all, 7, MPI_DOUBLE, MPI_SUM, world);
+  vector_[0] = all[0];
+  vector_[1] = all[1] > 0.0 ? 100.0 * all[0] / all[1] : 0.0;
+  vector_[2] = all[0] - all[2];
+  vector_[3] = all[2];
+  vector_[4] = all[3];
+  vector_[5] = all[3] > 0.0 ? all[4] / all[3] : 0.0;
+  vector_[6] = all[5] > 0.0 ? 100.0 * all[6] / all[5] : 0.0;
+  vector_step_ = update->ntimestep;
+}
+
+double FixAbrasiveWear::compute_scalar()
+{
+  reduce_vector();
+  return vector_[1];
+}
+
+double FixAbrasiveWear::compute_vector(int n)
+{
+  reduce_vector();
+  return vector_[n];
+}
+
+/* ----------------------------------------------------------------------
+   restart: the grains' state is in the property/atom. Here we only mend a LIGGGHTS 3.8.0 bug:
+   the contact storages report a per-atom restart size from a stale count of partners
+   (maxtouch_, refreshed only at exchange), so read_restart overruns atom->extra. Their
+   pre_exchange() recounts it; Modify writes the global records before the per-atom sizes.
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::refresh_contact_storage_sizes()
+{
+  for (size_t k = 0; k < meshes_.size(); k++) meshes_[k].contacts->pre_exchange();
+  if (pair_contacts_) pair_contacts_->pre_exchange();
+}
+
+void FixAbrasiveWear::write_restart(FILE *fp)
+{
+  refresh_contact_storage_sizes();
+  double list[4] = {RESTART_VERSION, (double)law_.model, (double)law_.per, scale_};
+  if (comm->me == 0) {
+    int size = 4 * sizeof(double);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 4, fp);
+  }
+}
+
+void FixAbrasiveWear::restart(char *buf)
+{
+  double *list = (double *)buf;
+  if (list[0] != RESTART_VERSION)
+    error->fix_error(FLERR, this, "restart file was written by another version of fix abrasive/wear");
+  if ((int)list[1] != (int)law_.model || (int)list[2] != (int)law_.per || list[3] != scale_)
+    error->warning(FLERR, "fix abrasive/wear: model, per or scale differ from the restart file; removal goes on with the new settings");
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool FixAbrasiveWear::is_keyword(const char *word) const
+{
+  for (int k = 0; KEYWORDS[k]; k++)
+    if (strcmp(word, KEYWORDS[k]) == 0) return true;
+  return false;
+}
+
+void FixAbrasiveWear::parse_error(const char *what, const char *word)
+{
+  std::string msg = std::string(what) + " '" + word + "'";
+  error->fix_error(FLERR, this, msg.c_str());
+}
+
+double FixAbrasiveWear::parse_number(const char *keyword, const char *word)
+{
+  char *end = NULL;
+  const double value = strtod(word, &end);
+  if (end == word || *end != '\0' || !isfinite(value)) {
+    std::string what = std::string(keyword) + " expects a number, got";
+    parse_error(what.c_str(), word);
+  }
+  return value;
+}

@@ -1,0 +1,55 @@
+# meshes/meshes.mk -- TADD wall meshes (gmsh .geo -> ASCII STL), included by the
+# top-level Makefile and run from the repository root.
+#
+#   make meshes                                  build/meshes/{disk,cups,plate}.stl
+#   make meshes CUP_CIRCLE_RADIUS=0.09 CUP_GAP=0.001   other geometry
+#
+# An STL is rebuilt when its .geo changes or when one of the parameters passed
+# to it changes (the -setnumber flags are recorded in build/meshes/*.flags).
+# Parameters (metres; see meshes/README.md for why these values):
+
+DISK_RADIUS       ?= 0.125
+DISK_SEGMENTS     ?= 24
+DISK_RINGS        ?= 4
+CUP_RADIUS        ?= 0.025
+CUP_HEIGHT        ?= 0.035
+N_CUPS            ?= 6
+CUP_CIRCLE_RADIUS ?= 0.08
+CUP_GAP           ?= 0.0005
+CUP_SEGMENTS      ?= 24
+CUP_ROWS          ?= 2
+PLATE_MARGIN      ?= 0.005
+PLATE_SEGMENTS    ?= 24
+PLATE_RINGS       ?= 2
+GMSH              ?= gmsh
+
+MESH_SRC  := meshes
+MESH_OUT  := $(or $(BUILD),build)/meshes
+MESH_DEPS := $(if $(BUILD),$(BUILD)/.debs)
+MESH_CUPGEOM := -setnumber cup_radius $(CUP_RADIUS) -setnumber cup_height $(CUP_HEIGHT) \
+                -setnumber cup_circle_radius $(CUP_CIRCLE_RADIUS) -setnumber gap $(CUP_GAP)
+MESH_FLAGS_disk  := -setnumber disk_radius $(DISK_RADIUS) -setnumber disk_segments $(DISK_SEGMENTS) \
+                    -setnumber disk_rings $(DISK_RINGS)
+MESH_FLAGS_cups  := $(MESH_CUPGEOM) -setnumber n_cups $(N_CUPS) \
+                    -setnumber cup_segments $(CUP_SEGMENTS) -setnumber cup_rows $(CUP_ROWS)
+MESH_FLAGS_plate := $(MESH_CUPGEOM) -setnumber plate_margin $(PLATE_MARGIN) \
+                    -setnumber plate_segments $(PLATE_SEGMENTS) -setnumber plate_rings $(PLATE_RINGS)
+MESH_NAMES := disk cups plate
+MESH_STLS  := $(MESH_NAMES:%=$(MESH_OUT)/%.stl)
+
+.PHONY: meshes meshes-flags-check
+meshes: $(MESH_STLS)
+
+# The .flags file is rewritten only when its content changes, so the STL is
+# rebuilt only then (make re-reads its time stamp after the recipe).
+$(MESH_OUT)/%.flags: meshes-flags-check
+	@mkdir -p $(@D)
+	@echo '$(MESH_FLAGS_$*)' | cmp -s - $@ || echo '$(MESH_FLAGS_$*)' > $@
+
+# Write to a temporary file first: gmsh leaves an empty STL behind on error.
+$(MESH_OUT)/%.stl: $(MESH_SRC)/%.geo $(MESH_OUT)/%.flags | $(MESH_DEPS)
+	@mkdir -p $(@D)
+	$(GMSH) -2 -format stl -v 2 $(MESH_FLAGS_$*) $< -o $@.tmp
+	@mv $@.tmp $@
+
+.SECONDARY: $(MESH_NAMES:%=$(MESH_OUT)/%.flags)

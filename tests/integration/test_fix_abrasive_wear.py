@@ -1,0 +1,245 @@
+"""fix abrasive/wear inside LIGGGHTS: removal against the law, zero cases, balance, MPI, restart."""
+import math
+
+import pytest
+
+from conftest import HEADER, MATERIALS, POISSON, SORGHUM_DENSITY as RHO, SORGHUM_RADIUS as R
+
+G = 1e9            # modulus of rigidity in the wear law (Pa)
+OMEGA = 157.0      # disk speed, rad/s (1500 rpm)
+R_AXIS = 0.02      # grain centre's distance from the disk axis (m)
+DT = 1e-5
+BOX = "region box block -0.05 0.05 -0.05 0.05 -0.01 0.02 units box\ncreate_box 2 box\n"
+
+
+def disk(omega=OMEGA, wall_extra=""):
+    return (f"fix disk all mesh/surface/stress file plate.stl type 2 "
+            f"surface_ang_vel origin 0 0 0 axis 0 0 1 omega {omega}\n"
+            f"fix walls all wall/gran model hertz tangential history mesh n_meshes 1 meshes disk "
+            f"store_force_contact_stress yes {wall_extra}\n")
+
+
+def held_grain_deck(wear_args, steps, overlap=1e-5, omega=OMEGA):
+    """One sorghum grain, no integrator, pressed into the spinning disk at a set overlap."""
+    return (HEADER + BOX + MATERIALS + disk(omega)
+            + f"create_atoms 1 single {R_AXIS} 0 {R - overlap} units box\n"
+            + f"set atom 1 diameter {2 * R} density {RHO}\n"
+            + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G} {wear_args}\n"
+            + "variable fn equal -f_disk[3]\n"
+            + "thermo_style custom step v_fn f_wear[1] f_wear[5] f_wear[6]\n"
+            + "thermo_modify format float %.16g\nthermo 1\n"
+            + f"run {steps}\n")
+
+
+# --- the wear law, written out again here from NOTES section 1 -------------------------------
+def law_volume(fn, model, per, slip, k_over_h=None, radius=R):
+    c = (1 - POISSON) / G
+    alpha = (3.0 / 8.0 * fn * c / math.sqrt(radius)) ** (2.0 / 3.0)
+    a = (3.0 / 8.0 * fn * c * radius) ** (1.0 / 3.0)          # eq 12
+    cap = math.pi * alpha ** 2 * (radius - alpha / 3.0)
+    if model == "archard":
+        return k_over_h * fn * slip
+    return cap if per == "step" else cap * slip / (2 * a)
+
+
+@pytest.mark.parametrize("args,model,per,k_over_h", [
+    ("", "cap", "distance", None),
+    ("model cap per step", "cap", "step", None),
+    ("model archard 2e-3 1e8", "archard", "distance", 2e-3 / 1e8),
+])
+def test_held_grain_matches_law(run_deck, args, model, per, k_over_h):
+    steps = 300
+    run = run_deck(held_grain_deck(args, steps))
+    rows = run.thermo()
+    slip = OMEGA * R_AXIS * DT          # grain still: it slips at the disk's surface speed
+    expected = 0.0
+    sliding_steps = 0
+    for row in rows[1:]:                # step 0 is setup: no removal there
+        if row["wear[5]"] >= 1:
+            sliding_steps += 1
+            expected += RHO * law_volume(row["fn"], model, per, slip, k_over_h)
+    # the tangential spring reaches the Coulomb limit within a few steps, then the contact slides
+    assert sliding_steps >= steps - 10, f"only {sliding_steps} of {steps} steps slid"
+    assert rows[-1]["fn"] > 0.01
+    removed = rows[-1]["wear[1]"]
+    assert removed > 0
+    assert removed == pytest.approx(expected, rel=0.01)
+    # shear stress diagnostic: tau = mu F_n / (pi a^2) on the sliding contact
+    fn = rows[-1]["fn"]
+    a = (3.0 / 8.0 * fn * (1 - POISSON) / G * R) ** (1.0 / 3.0)
+    assert rows[-1]["wear[6]"] == pytest.approx(0.65 * fn / (math.pi * a * a), rel=1e-3)
+
+
+def test_every_n_counts_the_skipped_steps(run_deck):
+    every1 = run_deck(held_grain_deck("", 400)).last("wear[1]")
+    every4 = run_deck(held_grain_deck("every 4", 400)).last("wear[1]")
+    assert every4 == pytest.approx(every1, rel=0.02)
+
+
+def test_scale_multiplies_removal(run_deck):
+    base = run_deck(held_grain_deck("", 200)).last("wear[1]")
+    scaled = run_deck(held_grain_deck("scale 3.5", 200)).last("wear[1]")
+    assert scaled == pytest.approx(3.5 * base, rel=1e-6)
+
+
+def resting_bed(omega, integrate, steps, wear_args=""):
+    """A 5x5 layer of touching grains on the disk (held still unless integrate)."""
+    lines = [HEADER, BOX, MATERIALS, disk(omega)]
+    spacing = 2 * R - 2e-5                     # neighbours overlap by 20 um
+    for i in range(5):
+        for j in range(5):
+            lines.append(f"create_atoms 1 single {0.01 + i * spacing} {(j - 2) * spacing} {R - 1e-5} units box\n")
+    lines.append(f"set group all diameter {2 * R} density {RHO}\n")
+    lines.append(f"fix wear all abrasive/wear wall walls shear_modulus {G} {G} {wear_args}\n")
+    if integrate:
+        lines.append("fix gravi all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n")
+    lines.append("thermo_style custom step atoms f_wear[1] f_wear[3] f_wear[4] f_wear[5]\n"
+                 "thermo_modify format float %.16g\nthermo 100\n")
+    lines.append(f"run {steps}\n")
+    return "".join(lines)
+
+
+def test_nothing_slides_nothing_removed(run_deck):
+    run = run_deck(resting_bed(omega=0.0, integrate=False, steps=500))
+    rows = run.thermo()
+    assert rows[-1]["Atoms"] >= 9
+    assert all(r["wear[1]"] == 0.0 and r["wear[5]"] == 0.0 for r in rows)
+
+
+def test_spinning_disk_removes_from_the_same_bed(run_deck):
+    # the counterpart of the test above, so that it can fail: same bed, disk at speed
+    run = run_deck(resting_bed(omega=OMEGA, integrate=False, steps=200))
+    assert run.last("wear[1]") > 0
+    assert run.last("wear[5]") >= run.last("Atoms")
+
+
+def falling_grains(steps_before, steps_after=None, restart=None, wear_args="", extra=""):
+    text = [HEADER, BOX]
+    for k in range(4):                          # 4 x 4 x 4 grains, 0.1 mm apart, over the disk
+        for i in range(4):
+            for j in range(4):
+                text.append(f"create_atoms 1 single {0.01 + i * 0.0037} {(j - 1.5) * 0.0037} "
+                            f"{0.0019 + k * 0.0037} units box\n")
+    text.append(f"set group all diameter {2 * R} density {RHO}\n")
+    text.append(common_dynamics(wear_args, extra))
+    text.append(f"run {steps_before}\n")
+    if restart:
+        text.append(f"write_restart {restart}\n")
+    if steps_after:
+        text.append(f"run {steps_after}\n")
+    return "".join(text)
+
+
+def common_dynamics(wear_args="", extra=""):
+    return (MATERIALS + disk()
+            + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G} {wear_args}\n"
+            + "fix gravi all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n"
+            + "variable m atom mass\ncompute mass all reduce sum v_m\n"
+            + extra
+            + "thermo_style custom step atoms c_mass f_wear[1] f_wear[2] f_wear[3] f_wear[4] f_wear[5] f_wear[7]\n"
+            + "thermo_modify format float %.16g\nthermo 250\n")
+
+
+def read_dump(path):
+    """Last snapshot of a dump custom file as a list of dicts (column -> float)."""
+    lines = path.read_text().splitlines()
+    start = max(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    cols = lines[start].split()[2:]
+    return [dict(zip(cols, map(float, line.split()))) for line in lines[start + 1:]]
+
+
+def test_mass_balance_many_grains(run_deck):
+    run = run_deck(falling_grains(3000, wear_args="scale 5000"))
+    rows = run.thermo()
+    initial = rows[0]["mass"]
+    final = rows[-1]
+    assert final["wear[1]"] > 1e-3 * initial      # enough removal for the balance to mean something
+    assert final["wear[4]"] > 0                    # grain-grain abrasion took part
+    assert final["mass"] + final["wear[1]"] == pytest.approx(initial, rel=1e-12)
+    assert final["wear[3]"] + final["wear[4]"] == pytest.approx(final["wear[1]"], rel=1e-12)
+    assert final["wear[2]"] == pytest.approx(100 * final["wear[1]"] / initial, rel=1e-9)
+
+
+def test_hull_then_endosperm_zero_caps_loss(run_deck):
+    dump = ("dump fin all custom 4000 final.txt id mass f_wear[1] f_wear[2] f_wear[3]\n"
+            'dump_modify fin format "%d %.17g %.17g %.17g %.17g"\n')
+    run = run_deck(falling_grains(4000, wear_args="scale 20000 hull 0.05 endosperm 0", extra=dump))
+    grains = read_dump(run.workdir / "final.txt")
+    lost = [g["f_wear[1]"] / (g["mass"] + g["f_wear[1]"]) for g in grains]
+    assert len(grains) > 50                        # a few may be flung off the small disk
+    assert max(lost) <= 0.05 * (1 + 1e-12)
+    assert max(lost) > 0.0499                      # some grain did reach its hull's end
+    no_hull = sum(1 for g in grains if g["f_wear[3]"] == 0.0)
+    assert no_hull > 0
+    assert run.last("wear[7]") == pytest.approx(100.0 * no_hull / len(grains), rel=1e-12)
+
+
+def moving_grain(np):
+    """A grain dragged at constant velocity across x = 0 (the processor boundary at np 2),
+    pressed into a still plate: it slides all the way and migrates between processes."""
+    return (HEADER + "processors * 1 1\n" + BOX + MATERIALS + disk(omega=0.0)
+            + f"create_atoms 1 single -0.01 0.003 {R - 1e-5} units box\n"
+            + f"create_atoms 1 single 0.012 -0.004 {R - 2e-5} units box\n"
+            + f"set group all diameter {2 * R} density {RHO}\n"
+            + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n"
+            + "fix drag all move linear 1.0 0.0 0.0\n"
+            + "variable x1 equal x[1]\n"
+            + "thermo_style custom step v_x1 f_wear[1] f_wear[5]\n"
+            + "thermo_modify format float %.16g\nthermo 500\nrun 2000\n")
+
+
+def test_np1_equals_np2_across_processor_boundary(run_deck):
+    one = run_deck(moving_grain(1), np=1).thermo()
+    two = run_deck(moving_grain(2), np=2).thermo()
+    assert one[0]["x1"] < 0 < one[-1]["x1"]        # it did cross x = 0
+    assert one[-1]["wear[1]"] > 0
+    for a, b in zip(one, two):
+        assert b["wear[1]"] == pytest.approx(a["wear[1]"], rel=1e-10, abs=0)
+
+
+def test_restart_equals_straight_run(run_deck, tmp_path):
+    straight = run_deck(falling_grains(2500, 2500)).thermo()[-1]
+    first = run_deck(falling_grains(2500, restart="state.restart"))
+    assert first.last("wear[1]") > 0               # state worth saving existed at the restart
+    second = run_deck(
+        HEADER + f"read_restart {first.workdir / 'state.restart'}\n" + common_dynamics() + "run 2500\n")
+    resumed = second.thermo()[-1]
+    assert resumed["Step"] == straight["Step"]
+    for col in ("wear[1]", "wear[3]", "wear[4]", "mass"):
+        assert resumed[col] == pytest.approx(straight[col], rel=1e-10, abs=0)
+
+
+def test_restart_of_grains_held_in_contact(run_deck):
+    """Stock LIGGGHTS 3.8.0 corrupts its heap reading this restart (stored wall contacts,
+    no re-neighbouring before write_restart); the fix mends the sizes it reports."""
+    deck = held_grain_deck("", 100).replace("run 100\n", "run 100\nwrite_restart held.restart\nrun 100\n")
+    straight = run_deck(deck).thermo()[-1]
+    first = run_deck(held_grain_deck("", 100).replace("run 100\n", "run 100\nwrite_restart held.restart\n"))
+    text = (HEADER + f"read_restart {first.workdir / 'held.restart'}\n" + MATERIALS + disk()
+            + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n"
+            + "variable fn equal -f_disk[3]\n"
+            + "thermo_style custom step v_fn f_wear[1] f_wear[5] f_wear[6]\n"
+            + "thermo_modify format float %.16g\nthermo 1\nrun 100\n")
+    resumed = run_deck(text).thermo()[-1]
+    assert resumed["Step"] == straight["Step"] == 200
+    assert resumed["wear[1]"] == pytest.approx(straight["wear[1]"], rel=1e-10, abs=0)
+
+
+def test_inserted_grains_are_picked_up(run_deck):
+    text = (HEADER + BOX + MATERIALS + disk()
+            + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n"
+            + "fix gravi all gravity 9.81 vector 0 0 -1\nfix integr all nve/sphere\n"
+            + f"fix pts all particletemplate/sphere 15485863 atom_type 1 density constant {RHO} "
+            + f"radius constant {R}\n"
+            + "fix pdd all particledistribution/discrete 32452843 1 pts 1.0\n"
+            + "region ins block 0.01 0.03 -0.01 0.01 0.002 0.01 units box\n"
+            + "fix ins all insert/pack seed 49979687 distributiontemplate pdd insert_every 1000 "
+            + "overlapcheck yes all_in yes particles_in_region 10 region ins\n"
+            # f_wear[2] in a variable would be the global vector: reduce the per-grain column
+            + "compute r0min all reduce min f_wear[2]\n"
+            + "thermo_style custom step atoms c_r0min f_wear[1]\n"
+            + "thermo_modify format float %.16g\nthermo 500\nrun 3000\n")
+    final = run_deck(text).thermo()[-1]
+    assert final["Atoms"] >= 10
+    assert final["r0min"] == pytest.approx(R, rel=1e-12)    # every grain has its first radius
+    assert final["wear[1]"] > 0

@@ -96,19 +96,11 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
     parse_error("expected 'wall' followed by fix wall/gran IDs, got", iarg < narg ? arg[iarg] : "end of line");
   iarg++;
   while (iarg < narg && !is_keyword(arg[iarg])) {
-    const int ifix = modify->find_fix(arg[iarg]);
-    if (ifix < 0) parse_error("unknown wall fix ID", arg[iarg]);
-    FixWallGran *wall = dynamic_cast<FixWallGran *>(modify->fix[ifix]);
-    if (!wall || strncmp(modify->fix[ifix]->style, "wall/gran", 9) != 0)
-      parse_error("not a fix wall/gran", arg[iarg]);
-    if (!wall->is_mesh_wall())
-      parse_error("wall is not a mesh wall (need 'mesh n_meshes ... meshes ...')", arg[iarg]);
-    if (!wall->store_force_contact_stress())
-      parse_error("wall fix does not store its contacts: add 'store_force_contact_stress yes' to", arg[iarg]);
-    walls_.push_back(wall);
+    find_wall(arg[iarg], false);
+    wall_ids_.push_back(arg[iarg]);
     iarg++;
   }
-  if (walls_.empty()) parse_error("no wall fix ID after", "wall");
+  if (wall_ids_.empty()) parse_error("no wall fix ID after", "wall");
 
   if (iarg >= narg || strcmp(arg[iarg], "shear_modulus") != 0)
     parse_error("expected 'shear_modulus' with one value per atom type, got", iarg < narg ? arg[iarg] : "end of line");
@@ -158,9 +150,11 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
       const double r2 = parse_number("curvature", arg[iarg+2]);
       if (r2 == 0.0) parse_error("curvature radius must be non-zero (flat meshes need no curvature), got", arg[iarg+2]);
       bool found = false;
-      for (size_t w = 0; w < walls_.size() && !found; w++)
-        for (int m = 0; m < walls_[w]->n_meshes(); m++)
-          if (strcmp(walls_[w]->mesh_list()[m]->id, arg[iarg+1]) == 0) found = true;
+      for (size_t w = 0; w < wall_ids_.size() && !found; w++) {
+        FixWallGran *wall = find_wall(wall_ids_[w].c_str(), false);
+        for (int m = 0; m < wall->n_meshes(); m++)
+          if (strcmp(wall->mesh_list()[m]->id, arg[iarg+1]) == 0) found = true;
+      }
       if (!found) parse_error("curvature: mesh is not in the walls of this fix", arg[iarg+1]);
       curvature_mesh_.push_back(arg[iarg+1]);
       curvature_radius_.push_back(r2);
@@ -300,12 +294,11 @@ void FixAbrasiveWear::init()
       friction_[i * ntype1_ + j] = mu->compute_array(i - 1, j - 1);
 
   meshes_.clear();
-  for (size_t w = 0; w < walls_.size(); w++) {
-    if (modify->find_fix(walls_[w]->id) < 0)
-      error->fix_error(FLERR, this, "a wall fix of this fix was deleted (unfix); define the fix anew");
-    for (int m = 0; m < walls_[w]->n_meshes(); m++) {
+  for (size_t w = 0; w < wall_ids_.size(); w++) {
+    FixWallGran *wall = find_wall(wall_ids_[w].c_str(), true);
+    for (int m = 0; m < wall->n_meshes(); m++) {
       AbrasiveMesh am;
-      am.mesh = walls_[w]->mesh_list()[m];
+      am.mesh = wall->mesh_list()[m];
       am.contacts = am.mesh->meshforceContactStress();
       if (!am.contacts)
         error->fix_error(FLERR, this, "mesh has no stored contacts; use store_force_contact_stress yes in its wall fix:", am.mesh->id);
@@ -315,6 +308,12 @@ void FixAbrasiveWear::init()
         if (strcmp(curvature_mesh_[c].c_str(), am.mesh->id) == 0) am.curvature = 1.0 / curvature_radius_[c];
       meshes_.push_back(am);
     }
+  }
+  for (size_t c = 0; c < curvature_mesh_.size(); c++) {
+    bool found = false;
+    for (size_t k = 0; k < meshes_.size(); k++)
+      if (strcmp(curvature_mesh_[c].c_str(), meshes_[k].mesh->id) == 0) found = true;
+    if (!found) parse_error("curvature: mesh is no longer in the walls of this fix", curvature_mesh_[c].c_str());
   }
 
   pair_contacts_ = NULL;
@@ -609,6 +608,26 @@ void FixAbrasiveWear::restart(char *buf)
 }
 
 /* ---------------------------------------------------------------------- */
+
+/* a wall is looked up by ID at parse time and again at each init: decks may unfix and
+   redefine a wall (to change the disk speed) and the fix follows the new one */
+FixWallGran *FixAbrasiveWear::find_wall(const char *wall_id, bool at_init)
+{
+  const char *when = at_init ? " (at run start)" : "";
+  const int ifix = modify->find_fix(wall_id);
+  if (ifix < 0) {
+    std::string what = std::string("unknown wall fix ID") + when;
+    parse_error(what.c_str(), wall_id);
+  }
+  FixWallGran *wall = dynamic_cast<FixWallGran *>(modify->fix[ifix]);
+  if (!wall || strncmp(modify->fix[ifix]->style, "wall/gran", 9) != 0)
+    parse_error("not a fix wall/gran", wall_id);
+  if (!wall->is_mesh_wall())
+    parse_error("wall is not a mesh wall (need 'mesh n_meshes ... meshes ...')", wall_id);
+  if (!wall->store_force_contact_stress())
+    parse_error("wall fix does not store its contacts: add 'store_force_contact_stress yes' to", wall_id);
+  return wall;
+}
 
 bool FixAbrasiveWear::is_keyword(const char *word) const
 {

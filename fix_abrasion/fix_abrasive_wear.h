@@ -13,6 +13,7 @@ FixStyle(abrasive/wear,FixAbrasiveWear)
 #ifndef LMP_FIX_ABRASIVE_WEAR_H
 #define LMP_FIX_ABRASIVE_WEAR_H
 
+#include <string>
 #include <vector>
 #include "fix.h"
 #include "abrasion_law.h"
@@ -49,7 +50,7 @@ class FixAbrasiveWear : public Fix {
   };
 
   // settings from the command line
-  std::vector<class FixWallGran *> walls_;
+  std::vector<std::string> wall_ids_;        // resolved anew in init(): decks may redefine walls
   std::vector<double> shear_modulus_;        // per atom type, index type-1 (Pa)
   std::vector<std::string> curvature_mesh_;  // mesh IDs named by 'curvature'
   std::vector<double> curvature_radius_;     // their signed radii (m)
@@ -88,6 +89,7 @@ class FixAbrasiveWear : public Fix {
   void abrade_on_grains(double **state, double dt_slip);
   void shrink_grains(double **state);
   void refresh_contact_storage_sizes();
+  class FixWallGran *find_wall(const char *wall_id, bool at_init);
   void reduce_vector();
 };
 

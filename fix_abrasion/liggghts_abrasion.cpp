@@ -4,7 +4,7 @@
    builds the usual LAMMPS instance, adds our styles to that map before the input is read, and
    then behaves exactly like the stock `liggghts` binary (same command line, same mpirun).
 
-   Modify::fix_map is private. We reach it with the explicit-instantiation member-pointer idiom:
+   Modify::fix_map and Input::command_map are private. We reach it with the explicit-instantiation member-pointer idiom:
    access checks do not apply to template arguments of an explicit instantiation
    ([temp.explicit]/12 in C++11, [temp.spec]/6 in C++17), so this is legal C++ and needs
    no change to LIGGGHTS's headers. */
@@ -22,6 +22,7 @@
 #include "signal_handling.h"
 
 #include "fix_abrasive_wear.h"
+#include "require.h"
 
 using namespace LAMMPS_NS;
 
@@ -31,25 +32,38 @@ typedef Fix *(*FixCreatorFn)(LAMMPS *, int, char **);
 typedef std::map<std::string, FixCreatorFn> FixMap;
 
 // The tag names the private member's type; the friend function returns the member pointer.
+typedef void (*CommandCreatorFn)(LAMMPS *, int, char **);
+typedef std::map<std::string, CommandCreatorFn> CommandMap;
+
 struct ModifyFixMapTag {
   typedef FixMap *Modify::*type;
-  friend type modify_fix_map(ModifyFixMapTag);
+  friend type private_member(ModifyFixMapTag);
+};
+struct InputCommandMapTag {
+  typedef CommandMap *Input::*type;
+  friend type private_member(InputCommandMapTag);
 };
 
 template <typename Tag, typename Tag::type Member>
 struct PrivateMember {
-  friend typename Tag::type modify_fix_map(Tag) { return Member; }
+  friend typename Tag::type private_member(Tag) { return Member; }
 };
 
 template struct PrivateMember<ModifyFixMapTag, &Modify::fix_map>;
+template struct PrivateMember<InputCommandMapTag, &Input::command_map>;
 
 template <typename T>
 Fix *create_fix(LAMMPS *lmp, int narg, char **arg) { return new T(lmp, narg, arg); }
 
+template <typename T>
+void run_command(LAMMPS *lmp, int narg, char **arg) { T cmd(lmp); cmd.command(narg, arg); }
+
 void register_abrasion_styles(LAMMPS *lmp)
 {
-  FixMap *fix_map = lmp->modify->*modify_fix_map(ModifyFixMapTag());
+  FixMap *fix_map = lmp->modify->*private_member(ModifyFixMapTag());
   (*fix_map)["abrasive/wear"] = &create_fix<FixAbrasiveWear>;
+  CommandMap *command_map = lmp->input->*private_member(InputCommandMapTag());
+  (*command_map)["require"] = &run_command<Require>;
 }
 
 } // namespace

@@ -1,0 +1,54 @@
+/* require: refuse bad deck input with a message naming it (see require.h) */
+
+#include <stdio.h>
+#include <string.h>
+#include <string>
+#include <vector>
+
+#include "require.h"
+#include "error.h"
+#include "input.h"
+#include "variable.h"
+
+using namespace LAMMPS_NS;
+
+Require::Require(LAMMPS *lmp) : Pointers(lmp) {}
+
+/* the deck's $ variables are not substituted inside quotes: do it here, as 'if' and 'print' do */
+static std::string substituted(Input *input, const char *text)
+{
+  int maxcopy = strlen(text) + 1, maxwork = maxcopy;
+  char *copy = new char[maxcopy];
+  char *work = new char[maxwork];
+  strcpy(copy, text);
+  input->substitute(copy, work, maxcopy, maxwork, 0);
+  std::string result(copy);
+  delete [] copy;
+  delete [] work;
+  return result;
+}
+
+void Require::command(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "Illegal require command: expected require \"CONDITION\" \"MESSAGE\"");
+  const std::string message = substituted(input, arg[narg - 1]);
+  bool ok = false;
+
+  if (strcmp(arg[0], "file") == 0) {
+    if (narg != 3) error->all(FLERR, "Illegal require command: expected require file PATH \"MESSAGE\"");
+    FILE *fp = fopen(arg[1], "r");
+    ok = fp != NULL;
+    if (fp) fclose(fp);
+  } else if (strcmp(arg[0], "one_of") == 0) {
+    if (narg < 4) error->all(FLERR, "Illegal require command: expected require one_of VALUE CHOICE ... \"MESSAGE\"");
+    for (int k = 2; k < narg - 1 && !ok; k++) ok = strcmp(arg[1], arg[k]) == 0;
+  } else {
+    if (narg != 2) error->all(FLERR, "Illegal require command: expected require \"CONDITION\" \"MESSAGE\"");
+    std::string condition = substituted(input, arg[0]);
+    std::vector<char> buf(condition.begin(), condition.end());
+    buf.push_back('\0');
+    ok = input->variable->evaluate_boolean(&buf[0]) != 0.0;
+  }
+
+  if (!ok) error->all(FLERR, message.c_str());
+}

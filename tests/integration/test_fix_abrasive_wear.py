@@ -243,3 +243,19 @@ def test_inserted_grains_are_picked_up(run_deck):
     assert final["Atoms"] >= 10
     assert final["r0min"] == pytest.approx(R, rel=1e-12)    # every grain has its first radius
     assert final["wear[1]"] > 0
+
+
+def test_wall_redefined_between_runs_is_followed(run_deck):
+    """Decks change the disk speed by redefining the walls: the fix must take the new wall
+    (its contacts) and keep the grains' state; twice the speed, twice the slip, about twice
+    the removal per step (per distance)."""
+    first = held_grain_deck("", 200)
+    text = first.replace("thermo 1\nrun 200\n", "thermo 1\nrun 200\n"
+                         "unfix walls\nunfix disk\n" + disk(2 * OMEGA) + "run 200\n")
+    run = run_deck(text)
+    before, after = run.thermo(0), run.thermo(1)
+    removed_1 = before[-1]["wear[1]"]
+    removed_2 = after[-1]["wear[1]"] - removed_1
+    assert removed_1 > 0
+    assert after[0]["wear[1]"] == removed_1                     # state carried over
+    assert removed_2 == pytest.approx(2 * removed_1, rel=0.05)

@@ -1,0 +1,124 @@
+"""decks/in.tadd: short runs of the 6-cup TADD deck."""
+import math
+
+import pytest
+
+from conftest import QUICK
+
+CUP_CIRCLE, CUP_RADIUS, GAP, HEIGHT = 0.08, 0.025, 0.0005, 0.035
+RADIUS = {"sorghum": 0.00179, "millet": 0.00125}
+DENSITY = {"sorghum": 1265.0, "millet": 1035.0}
+
+EVERY_OPTION = dict(QUICK, cup1="sorghum", cup2="empty", cup3="millet", cup4="sorghum",
+                    cup5="millet", cup6="empty", rpm=1000, disk_friction=0.7,
+                    shear_modulus=1.2e9, wear_scale=2.0, hull=0.1, endosperm=0.5, wear_per="step",
+                    seed=3, dt=8e-6, youngs=3e7, spinup=0.004, rest_speed=0.005,
+                    settle_drag=2e-4, blank=0)
+
+
+def cup_centre(k):
+    a = (k - 1) * math.pi / 3
+    return CUP_CIRCLE * math.cos(a), CUP_CIRCLE * math.sin(a)
+
+
+@pytest.mark.parametrize("np", [1, 2])
+def test_every_option_runs(tadd, np):
+    run = tadd(f"every_np{np}", np=np, **EVERY_OPTION)
+    header, rows = run.table("removal.txt")
+    assert header == ["TimeStep", "v_t_dehull"] + [f"v_pct_cup{k}" for k in range(1, 7)] + ["v_pct_sorghum", "v_pct_millet"]
+    assert rows[0][1] == 0.0
+    assert rows[-1][1] == pytest.approx(0.005, abs=1e-9)
+    last = dict(zip(header, rows[-1]))
+    assert last["v_pct_cup2"] == 0.0 and last["v_pct_cup6"] == 0.0     # the empty cups
+    assert last["v_pct_cup1"] > 0 and last["v_pct_cup3"] > 0
+    info = dict(line.split(None, 1) for line in run.file("run_info.txt").splitlines() if line and not line.startswith("#"))
+    assert info["cup2"] == "empty" and info["grains_cup2"] == "0" and info["grains_cup1"] == "15"
+    assert float(info["rpm"]) == 1000 and float(info["scale"]) == 2.0
+    grains = run.grains("grains_final.txt")
+    assert len(grains) == 4 * 15
+    assert {int(g["type"]) for g in grains} == {1, 3, 4, 5}
+    assert (run.out / "contacts.txt").exists()
+    assert list((run.out / "dump").glob("grains_*.vtk")) and list((run.out / "dump").glob("mesh_*.vtk"))
+    assert "Grains lost from cups: 0" in run.file("log.liggghts")
+
+
+def test_sample_mass_sets_grains_per_cup(tadd):
+    run = tadd("mass", sample_mass=0.5, **{k: v for k, v in QUICK.items() if k != "grains"})
+    info = dict(line.split(None, 1) for line in run.file("run_info.txt").splitlines() if line and not line.startswith("#"))
+    grain_mass = DENSITY["sorghum"] * 4 / 3 * math.pi * RADIUS["sorghum"] ** 3
+    assert int(float(info["grains_cup1"])) == round(0.5e-3 / grain_mass)
+    grain_mass = DENSITY["millet"] * 4 / 3 * math.pi * RADIUS["millet"] ** 3
+    assert int(float(info["grains_cup4"])) == round(0.5e-3 / grain_mass)
+
+
+@pytest.fixture(scope="module")
+def spinning(tadd):
+    return tadd("spinning", **dict(QUICK, max_consolidation=3, retention=0.05, output_every=0.01))
+
+
+@pytest.fixture(scope="module")
+def blank(tadd):
+    return tadd("blank", **dict(QUICK, max_consolidation=3, retention=0.05, output_every=0.01, blank=1))
+
+
+def test_consolidated_grains_rest_inside_their_cups(spinning):
+    log = spinning.file("log.liggghts")
+    assert "did not come to rest" not in log
+    grains = spinning.grains("grains_consolidated.txt")
+    assert len(grains) == 6 * 15
+    for g in grains:
+        k = int(g["type"])
+        cx, cy = cup_centre(k)
+        r = g["radius"]
+        # inside the cup: the wall's flat facets are at R cos(7.5 deg) from the axis
+        assert math.hypot(g["x"] - cx, g["y"] - cy) <= CUP_RADIUS * math.cos(math.pi / 24) - r + 1e-4
+        assert r - 1e-4 <= g["z"] <= GAP + HEIGHT - r
+        on_disk = g["z"] - r < 1e-5
+        on_grain = any(
+            h is not g and math.dist((g["x"], g["y"], g["z"]), (h["x"], h["y"], h["z"])) < r + h["radius"] + 1e-5
+            and h["z"] < g["z"]
+            for h in grains)
+        assert on_disk or on_grain, f"grain {g['id']} floats"
+
+
+def test_disk_at_speed_abrades_grains_on_it(spinning):
+    grains = spinning.grains("grains_final.txt")
+    touching = [g for g in grains if g["z"] - g["radius"] < 1e-5]
+    assert len(touching) >= 12
+    worn = [g for g in touching if g["f_wear[1]"] > 0]
+    assert len(worn) >= 0.9 * len(touching)
+    header, rows = spinning.table("removal.txt")
+    pct = [row[header.index("v_pct_sorghum")] for row in rows]
+    assert all(b > a for a, b in zip(pct, pct[1:]))                 # removal grows with time
+
+
+def test_still_disk_removes_nothing(blank):
+    header, rows = blank.table("removal.txt")
+    assert all(v == 0.0 for row in rows for v in row[2:])
+    assert all(g["f_wear[1]"] == 0.0 for g in blank.grains("grains_final.txt"))
+
+
+@pytest.mark.parametrize("variables,named", [
+    ({"cup1": "rice"}, "cup1"),
+    ({"cup5": "Sorghum"}, "cup5"),
+    ({"rpm": 0}, "rpm"),
+    ({"rpm": -1500}, "rpm"),
+    ({"retention": 0}, "retention"),
+    ({"retention": -60}, "retention"),
+    ({"grains": 5000}, "grains"),
+    ({"sample_mass": 200}, "sample_mass"),
+    ({"grains": -3}, "grains"),
+    ({"seed": 0}, "seed"),
+    ({"wear_per": "hour"}, "wear_per"),
+    ({"dt": 1e-3}, "dt"),
+    ({"blank": 2}, "blank"),
+    ({"wear_scale": -1}, "wear_scale"),
+])
+def test_bad_var_is_refused(tadd, variables, named):
+    name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())
+    run = tadd(name, expect_ok=False, **variables)
+    assert run.returncode != 0
+    errors = [l for l in run.output.splitlines() if l.startswith("ERROR")]
+    assert errors, run.output[-2000:]
+    assert f"-var {named}" in errors[0] or (named in ("grains", "sample_mass") and "do not fit" in errors[0]), errors[0]
+    assert "Step" not in run.output                                  # refused before any run

@@ -1,0 +1,301 @@
+"""Analysis of % material removed (eq 19) against retention time: replicate statistics over cups,
+the linear fit of eq 20 (Y = a t + b), and the comparison with the experiments with a t-test
+over replicate cups, as the paper did.
+
+Every function takes and returns tidy DataFrames. The removal table of a run has the columns
+``t_s cup grain pct_removed`` (see :meth:`tadd_post.runs.Run.removal`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Dict, Iterable, List, Optional, Sequence
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from .errors import AnalysisError
+
+#: fewer replicate cups than this and no t-test is done
+MIN_REPLICATES_FOR_TTEST = 2
+#: fewer than this and the t-test is done but flagged as weak
+RECOMMENDED_REPLICATES = 3
+ALPHA = 0.05
+
+
+# --------------------------------------------------------------------------------------------
+# removal vs time
+# --------------------------------------------------------------------------------------------
+
+def replicate_stats(removal: pd.DataFrame) -> pd.DataFrame:
+    """Mean and spread of % removed over the replicate cups of each grain, at each sample time.
+
+    Columns: ``grain t_s n_cups mean std min max`` (``std`` with ddof=1, NaN for one cup).
+    """
+    _require(removal, ("t_s", "cup", "grain", "pct_removed"), "removal table")
+    g = removal.groupby(["grain", "t_s"], sort=True)["pct_removed"]
+    out = g.agg(n_cups="count", mean="mean", std=lambda s: s.std(ddof=1) if len(s) > 1 else np.nan,
+                min="min", max="max").reset_index()
+    return out
+
+
+def removal_at(removal: pd.DataFrame, times: Iterable[float]) -> pd.DataFrame:
+    """% removed of every cup at the given times, linearly interpolated between the samples of
+    ``removal.txt``. A time outside a cup's sampled range gives NaN and ``reached = False``.
+
+    Columns: ``cup grain t_s pct_removed reached``.
+    """
+    _require(removal, ("t_s", "cup", "grain", "pct_removed"), "removal table")
+    times = [float(t) for t in times]
+    rows = []
+    for (cup, grain), d in removal.groupby(["cup", "grain"], sort=True):
+        d = d.sort_values("t_s")
+        t, y = d["t_s"].to_numpy(float), d["pct_removed"].to_numpy(float)
+        for tq in times:
+            ok = bool(t[0] - 1e-9 <= tq <= t[-1] + 1e-9)
+            rows.append({"cup": int(cup), "grain": grain, "t_s": tq,
+                         "pct_removed": float(np.interp(tq, t, y)) if ok else np.nan,
+                         "reached": ok})
+    return pd.DataFrame(rows, columns=["cup", "grain", "t_s", "pct_removed", "reached"])
+
+
+def summarize_at(removal: pd.DataFrame, times: Iterable[float]) -> pd.DataFrame:
+    """Replicate mean and spread per grain at the given times (interpolated).
+
+    Columns: ``grain t_s n_cups mean std min max cups`` (``cups``: "1 2 3")."""
+    at = removal_at(removal, times)
+    rows = []
+    for (grain, t), d in at.groupby(["grain", "t_s"], sort=True):
+        v = d.loc[d["reached"], "pct_removed"].to_numpy(float)
+        rows.append({"grain": grain, "t_s": t, "n_cups": len(v),
+                     "mean": float(v.mean()) if len(v) else np.nan,
+                     "std": float(v.std(ddof=1)) if len(v) > 1 else np.nan,
+                     "min": float(v.min()) if len(v) else np.nan,
+                     "max": float(v.max()) if len(v) else np.nan,
+                     "cups": " ".join(str(c) for c in d.loc[d["reached"], "cup"])})
+    return pd.DataFrame(rows)
+
+
+# --------------------------------------------------------------------------------------------
+# eq 20
+# --------------------------------------------------------------------------------------------
+
+def fit_line(t: Sequence[float], y: Sequence[float]) -> Dict[str, float]:
+    """Least-squares fit of eq 20, ``Y = a t + b``: returns a, b, r2, n, t_min, t_max.
+
+    R^2 = 1 - SS_res / SS_tot. Needs two or more points at different times."""
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(y)
+    t, y = t[ok], y[ok]
+    if len(t) < 2 or np.ptp(t) == 0:
+        raise AnalysisError(f"eq 20 fit needs two or more points at different times, got {len(t)}")
+    a, b = np.polyfit(t, y, 1)
+    resid = y - (a * t + b)
+    ss_res = float(np.sum(resid ** 2))
+    ss_tot = float(np.sum((y - y.mean()) ** 2))
+    r2 = 1.0 - ss_res / ss_tot if ss_tot > 0 else (1.0 if ss_res == 0 else np.nan)
+    return {"a": float(a), "b": float(b), "r2": float(r2), "n": int(len(t)),
+            "t_min": float(t.min()), "t_max": float(t.max())}
+
+
+def fit_removal(removal: pd.DataFrame, t_min: float, t_max: float, by: str = "grain") -> pd.DataFrame:
+    """Eq 20 fitted over the samples with t_min <= t <= t_max.
+
+    ``by="grain"`` fits the replicate-mean curve of each grain (mean over its cups at each
+    sample time); ``by="cup"`` fits each cup. Columns: ``grain [cup] t_min t_max n a b r2``.
+    A window holding fewer than two samples raises :class:`AnalysisError`.
+    """
+    if t_max <= t_min:
+        raise AnalysisError(f"time window [{t_min:g}, {t_max:g}] s is empty")
+    win = removal[(removal["t_s"] >= t_min - 1e-9) & (removal["t_s"] <= t_max + 1e-9)]
+    rows = []
+    if by == "grain":
+        groups = win.groupby(["grain", "t_s"])["pct_removed"].mean().reset_index() \
+                    .groupby("grain", sort=False)
+        for grain, d in groups:
+            rows.append({"grain": grain, **_fit_or_raise(d, grain, t_min, t_max)})
+    elif by == "cup":
+        for (grain, cup), d in win.groupby(["grain", "cup"], sort=True):
+            rows.append({"grain": grain, "cup": int(cup), **_fit_or_raise(d, f"cup {cup}", t_min, t_max)})
+    else:
+        raise ValueError(f"by must be 'grain' or 'cup', not {by!r}")
+    if not rows:
+        raise AnalysisError(f"no removal sample in the window [{t_min:g}, {t_max:g}] s")
+    out = pd.DataFrame(rows)
+    out["t_window"] = f"{t_min:g}-{t_max:g}"
+    return out
+
+
+def _fit_or_raise(d: pd.DataFrame, what: str, t_min: float, t_max: float) -> Dict[str, float]:
+    try:
+        return fit_line(d["t_s"], d["pct_removed"])
+    except AnalysisError as exc:
+        raise AnalysisError(f"{what}, window [{t_min:g}, {t_max:g}] s: {exc}") from None
+
+
+def series_window(times: Sequence[float], series_s: float) -> tuple:
+    """The window over which the simulation is fitted to stand beside an experiment series:
+    from the series' first retention time to the series' length (15-60 s, 15-240 s)."""
+    return (float(min(times)), float(series_s))
+
+
+def table3(removal: pd.DataFrame, experiments, t_end: Optional[float] = None) -> pd.DataFrame:
+    """Eq 20 fits in the layout of the paper's Table 3: for each grain of the run and each
+    experiment series of that grain, the experiment's a, b, R^2, this simulation's (fitted over
+    :func:`series_window`), and the paper's own simulation's.
+
+    Columns: ``grain series_s window exp_a exp_b exp_r2 sim_a sim_b sim_r2 sim_n paper_a
+    paper_b paper_r2 status``. ``status`` says why a simulation fit is missing.
+    """
+    t_end = float(removal["t_s"].max()) if t_end is None else t_end
+    rows = []
+    for (grain, series_s), pts in experiments.removal.groupby(["grain", "series_s"], sort=True):
+        if grain not in set(removal["grain"]):
+            continue
+        times = sorted(set(pts["retention_s"]))
+        lo, hi = series_window(times, series_s)
+        row = {"grain": grain, "series_s": series_s, "window": f"{lo:g}-{hi:g} s"}
+        for prefix, fitted_to in (("exp", "experiment"), ("paper", "simulation")):
+            f = experiments.fit(grain, series_s, fitted_to)
+            row.update({f"{prefix}_a": f["a"] if f else np.nan, f"{prefix}_b": f["b"] if f else np.nan,
+                        f"{prefix}_r2": f["r2"] if f else np.nan})
+        if t_end + 1e-9 < hi:
+            row.update(sim_a=np.nan, sim_b=np.nan, sim_r2=np.nan, sim_n=0,
+                       status=f"run ends at {t_end:g} s, before {hi:g} s")
+        else:
+            fit = fit_removal(removal[removal["grain"] == grain], lo, hi, by="grain").iloc[0]
+            row.update(sim_a=fit["a"], sim_b=fit["b"], sim_r2=fit["r2"], sim_n=int(fit["n"]),
+                       status="ok")
+        rows.append(row)
+    cols = ["grain", "series_s", "window", "exp_a", "exp_b", "exp_r2", "sim_a", "sim_b",
+            "sim_r2", "sim_n", "paper_a", "paper_b", "paper_r2", "status"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+# --------------------------------------------------------------------------------------------
+# comparison with the experiments
+# --------------------------------------------------------------------------------------------
+
+def ttest(sim_values: Sequence[float], exp_values: Sequence[float]) -> Dict[str, object]:
+    """t-test of simulated replicate cups against the experiment.
+
+    One experiment value (a fit or a single weighing): one-sample t-test of the cups against it
+    (:func:`scipy.stats.ttest_1samp`). Two or more experiment replicates: Welch's two-sample
+    t-test (:func:`scipy.stats.ttest_ind` with ``equal_var=False``). Returns ``test``, ``t``,
+    ``p``, ``note``; with fewer than two cups, or identical cups, no test is done and ``note``
+    says so plainly.
+    """
+    sim = np.asarray([v for v in sim_values if np.isfinite(v)], dtype=float)
+    exp = np.asarray([v for v in exp_values if np.isfinite(v)], dtype=float)
+    out: Dict[str, object] = {"test": "none", "t": np.nan, "p": np.nan, "note": ""}
+    if len(exp) == 0:
+        out["note"] = "no experiment value"
+        return out
+    if len(sim) < MIN_REPLICATES_FOR_TTEST:
+        out["note"] = (f"too few replicate cups for a t-test (n = {len(sim)}; needs "
+                       f"{MIN_REPLICATES_FOR_TTEST} or more)")
+        return out
+    if len(exp) == 1:
+        if np.ptp(sim) == 0:
+            out["note"] = "replicate cups identical: t-test undefined"
+            return out
+        res = stats.ttest_1samp(sim, exp[0])
+        out["test"] = "one-sample"
+    else:
+        if np.ptp(sim) == 0 and np.ptp(exp) == 0:
+            out["note"] = "all values identical: t-test undefined"
+            return out
+        res = stats.ttest_ind(sim, exp, equal_var=False)
+        out["test"] = "Welch"
+    out["t"], out["p"] = float(res.statistic), float(res.pvalue)
+    verdict = "significant" if out["p"] < ALPHA else "not significant"
+    out["note"] = f"difference {verdict} at P < {ALPHA:g}"
+    if len(sim) < RECOMMENDED_REPLICATES:
+        out["note"] += f"; only {len(sim)} cups: a weak test"
+    return out
+
+
+def compare(removal: pd.DataFrame, experiments, scale_factor: float = 1.0) -> pd.DataFrame:
+    """Simulated vs experiment at each experiment time, for the grains of the run.
+
+    ``scale_factor`` multiplies the simulated values (used by the calibration: a run at scale
+    s0 predicts pct * s / s0). Experiment rows of the same grain, series, time and kind
+    ``measured`` are replicates; each ``fit`` row is compared on its own.
+
+    Columns: ``grain series_s t_s kind exp_pct exp_n exp_unc sim_n sim_mean sim_std diff_pp
+    test t p note source``. ``diff_pp`` = simulated mean - experiment, percentage points.
+    """
+    exp = experiments.removal if hasattr(experiments, "removal") else experiments
+    grains = set(removal["grain"])
+    exp = exp[exp["grain"].isin(grains)]
+    times = sorted(set(exp["retention_s"]))
+    at = removal_at(removal, times) if times else removal_at(removal, [])
+    rows = []
+    keyed = exp.assign(_group=np.where(exp["kind"] == "measured", -1, np.arange(len(exp))))
+    for (grain, series_s, t, kind, _g), e in keyed.groupby(
+            ["grain", "series_s", "retention_s", "kind", "_group"], sort=True):
+        d = at[(at["grain"] == grain) & np.isclose(at["t_s"], t)]
+        sim = d.loc[d["reached"], "pct_removed"].to_numpy(float) * scale_factor
+        ev = e["pct_removed"].to_numpy(float)
+        row = {"grain": grain, "series_s": series_s, "t_s": t, "kind": kind,
+               "exp_pct": float(ev.mean()), "exp_n": len(ev),
+               "exp_unc": float(e["uncertainty_pct"].iloc[0]) if len(ev) == 1 else
+               (float(ev.std(ddof=1)) if len(ev) > 1 else np.nan),
+               "sim_n": len(sim),
+               "sim_mean": float(sim.mean()) if len(sim) else np.nan,
+               "sim_std": float(sim.std(ddof=1)) if len(sim) > 1 else np.nan,
+               "source": "; ".join(sorted(set(e["source"])))}
+        row["diff_pp"] = row["sim_mean"] - row["exp_pct"] if len(sim) else np.nan
+        if len(sim) == 0:
+            tmax = removal.loc[removal["grain"] == grain, "t_s"].max()
+            row.update(test="none", t=np.nan, p=np.nan,
+                       note=f"not reached: the run ends at {tmax:g} s")
+        else:
+            row.update(ttest(sim, ev))
+        rows.append(row)
+    cols = ["grain", "series_s", "t_s", "kind", "exp_pct", "exp_n", "exp_unc", "sim_n", "sim_mean",
+            "sim_std", "diff_pp", "test", "t", "p", "note", "source"]
+    return pd.DataFrame(rows, columns=cols)
+
+
+# --------------------------------------------------------------------------------------------
+# final grains and contacts
+# --------------------------------------------------------------------------------------------
+
+def final_removal(final: pd.DataFrame) -> pd.DataFrame:
+    """Eq 19 from the final grain dump, per cup: removed mass over initial mass
+    (initial = current mass + removed ``f_wear[1]``).
+
+    Columns: ``cup grain n_grains initial_mass_kg removed_kg pct_removed hull_left_pct
+    radius_mean_m radius0_mean_m``."""
+    _require(final, ("cup", "grain", "mass", "f_wear[1]", "f_wear[2]", "f_wear[3]", "radius"),
+             "final grain table")
+    rows = []
+    for (cup, grain), d in final.groupby(["cup", "grain"], sort=True):
+        removed = float(d["f_wear[1]"].sum())
+        initial = float((d["mass"] + d["f_wear[1]"]).sum())
+        rows.append({"cup": int(cup), "grain": grain, "n_grains": len(d),
+                     "initial_mass_kg": initial, "removed_kg": removed,
+                     "pct_removed": 100.0 * removed / initial if initial > 0 else np.nan,
+                     "hull_left_pct": 100.0 * float(d["f_wear[3]"].sum()) / initial
+                     if initial > 0 else np.nan,
+                     "radius_mean_m": float(d["radius"].mean()),
+                     "radius0_mean_m": float(d["f_wear[2]"].mean())})
+    return pd.DataFrame(rows)
+
+
+def contacts_summary(contacts: pd.DataFrame, t_min: float = 0.0) -> pd.DataFrame:
+    """Mean and spread of each contacts quantity per cup over the samples with t >= t_min.
+
+    Columns: ``quantity grain cup n mean std``."""
+    d = contacts[contacts["t_s"] >= t_min]
+    g = d.groupby(["quantity", "grain", "cup"], sort=True)["value"]
+    return g.agg(n="count", mean="mean", std="std").reset_index()
+
+
+def _require(df: pd.DataFrame, columns: Sequence[str], what: str) -> None:
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise AnalysisError(f"{what} lacks column(s) {', '.join(missing)}")

@@ -1,0 +1,13 @@
+"""The subcommands of ``tadd-post``: one module each, with ``get_parser()`` and ``main(argv)``."""
+
+#: subcommand -> one-line summary (shown by ``tadd-post --help``)
+SUBCOMMANDS = {
+    "report": "write RUN_DIR/report.md: tables, t-tests and plots",
+    "calibrate": "fit the abrasive scale to one experiment series, write decks/calibration.in",
+    "removal": "% material removed per grain and per cup at chosen times",
+    "fit": "eq 20 (Y = a t + b) over a time window, or in Table 3 layout",
+    "compare": "simulated vs experiment at each experiment time, with t-tests",
+    "plot": "the PNG plots alone",
+    "experiments": "validate and print experiment data (the paper's or your own CSV)",
+    "log": "thermo output of every run of a LIGGGHTS log as one table",
+}

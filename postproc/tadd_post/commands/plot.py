@@ -1,0 +1,52 @@
+"""``tadd-post plot RUN_DIR``: the PNG plots alone (removal vs time, per-cup curves, stage
+snapshots), into RUN_DIR/plots or --output-dir."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Optional, Sequence
+
+from .. import experiments, plots
+from ..runs import Run
+from ._common import add_experiments_option, run_main
+
+
+def get_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="tadd-post plot", description=__doc__)
+    p.add_argument("run_dir", metavar="RUN_DIR")
+    p.add_argument("--output-dir", metavar="DIR", default=None)
+    p.add_argument("--cup", type=int, action="append", default=None, metavar="K",
+                   help="cups whose stage snapshots are drawn (default: first cup of each grain)")
+    p.add_argument("--no-snapshots", action="store_true", help="skip the snapshot figures")
+    add_experiments_option(p)
+    return p
+
+
+def _body(args: argparse.Namespace) -> int:
+    run = Run(args.run_dir)
+    out = Path(args.output_dir) if args.output_dir else run.path("plots")
+    exp = experiments.load_any(args.experiments)
+    removal = run.removal()
+    written = [plots.plot_removal_vs_time(removal, exp, out / "removal_vs_time.png",
+                                          title=f"{run.label}: material removed vs retention time"),
+               plots.plot_cup_curves(removal, out / "cup_curves.png", contacts=run.contacts())]
+    if not args.no_snapshots:
+        snaps, stages, geom = run.snapshots(), run.stages(), run.info.geometry()
+        cups = args.cup or [run.info.cups_of(g)[0] for g in run.info.grain_types]
+        for cup in cups:
+            written.append(plots.plot_stage_snapshots(snaps, stages, geom, cup,
+                                                      out / f"snapshots_cup{cup}.png",
+                                                      grain=run.info.cups.get(cup, ""),
+                                                      dt=run.info.dt))
+    for w in written:
+        print(f"wrote {w}")
+    return 0
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    return run_main(_body, get_parser(), argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

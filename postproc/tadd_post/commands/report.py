@@ -1,0 +1,36 @@
+"""``tadd-post report RUN_DIR``: write RUN_DIR/report.md with its tables and plots."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Optional, Sequence
+
+from .. import experiments, report
+from ._common import add_experiments_option, run_main
+
+
+def get_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="tadd-post report", description=__doc__)
+    p.add_argument("run_dir", metavar="RUN_DIR", help="run folder written by decks/in.tadd")
+    add_experiments_option(p)
+    p.add_argument("--output", metavar="PATH", default=None,
+                   help="report file (default RUN_DIR/report.md; plots go to plots/ beside it)")
+    p.add_argument("--cup", type=int, action="append", default=None, metavar="K",
+                   help="draw the stage snapshots of cup K (repeatable; default: the first cup "
+                        "of each grain)")
+    return p
+
+
+def _body(args: argparse.Namespace) -> int:
+    exp = experiments.load_any(args.experiments)
+    path = report.write_report(args.run_dir, exp, output=args.output, cups=args.cup)
+    print(f"report written: {path}")
+    return 0
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    return run_main(_body, get_parser(), argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,285 @@
+"""PNG plots: removal vs time against the experiments (one panel per grain), per-cup curves,
+and grain snapshots of a cup at the paper's stages (its Figure 1 a-f)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+from . import analysis  # noqa: E402
+from .errors import AnalysisError  # noqa: E402
+from .runs import CupGeometry  # noqa: E402
+
+GRAIN_COLOURS = {"sorghum": "#b5562a", "millet": "#d9a521"}
+VARIETIES = {"sorghum": "Dionje", "millet": "IM"}
+SERIES_MARKERS = {60.0: "o", 240.0: "s"}
+
+#: the paper's stages of a cup (Figure 1 a-f) and how a snapshot is chosen for each
+PAPER_STAGES = (
+    ("generation", "Grain generation"),
+    ("consolidation", "Consolidation under gravity"),
+    ("first_contact", "First contact with the disk"),
+    ("climbing", "Grains climbing the wall"),
+    ("circulation", "Steady circulation"),
+)
+
+
+def _colour(grain: str, k: int = 0) -> str:
+    if grain in GRAIN_COLOURS:
+        return GRAIN_COLOURS[grain]
+    return f"C{k % 10}"
+
+
+def _save(fig, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+# --------------------------------------------------------------------------------------------
+# removal vs time
+# --------------------------------------------------------------------------------------------
+
+def plot_removal_vs_time(removal: pd.DataFrame, experiments, path, title: str = "",
+                         seed_coat: bool = True) -> Path:
+    """One panel per grain: replicate mean (line) and range over cups (band), the eq 20 fits of
+    the simulation over each series window (dotted), the experiment points (markers by series,
+    stars for weighings), and the experiment's own eq 20 lines (dashed)."""
+    grains = list(dict.fromkeys(removal["grain"]))
+    fig, axes = plt.subplots(1, len(grains), figsize=(6.0 * len(grains), 4.6), squeeze=False)
+    stats = analysis.replicate_stats(removal)
+    exp = experiments.removal
+    for k, (ax, grain) in enumerate(zip(axes[0], grains)):
+        c = _colour(grain, k)
+        s = stats[stats["grain"] == grain]
+        ncups = int(s["n_cups"].max())
+        ax.fill_between(s["t_s"], s["min"], s["max"], color=c, alpha=0.25, lw=0,
+                        label=f"simulation, range over {ncups} cups")
+        ax.plot(s["t_s"], s["mean"], color=c, lw=2, label="simulation, mean of cups")
+        t_end = float(s["t_s"].max())
+        e = exp[exp["grain"] == grain]
+        t_right = max(t_end, float(e["retention_s"].max()) if len(e) else t_end)
+        for series_s, pts in e.groupby("series_s"):
+            fit_pts = pts[pts["kind"] == "fit"]
+            meas = pts[pts["kind"] == "measured"]
+            mk = SERIES_MARKERS.get(float(series_s), "D")
+            if len(fit_pts):
+                ax.plot(fit_pts["retention_s"], fit_pts["pct_removed"], mk, mfc="white", mec="k",
+                        ms=7, label=f"experiment, {series_s:g} s series (Table 3 fit)")
+            if len(meas):
+                ax.plot(meas["retention_s"], meas["pct_removed"], "*", color="k", ms=12,
+                        label=f"experiment, weighed ({series_s:g} s)")
+            f = experiments.fit(grain, series_s, "experiment")
+            if f:
+                tt = np.array([0.0, series_s])
+                ax.plot(tt, f["a"] * tt + f["b"], "--", color="0.35", lw=1,
+                        label=f"experiment eq 20, {series_s:g} s: {f['a']:g} t + {f['b']:g}")
+            lo, hi = analysis.series_window(sorted(set(pts["retention_s"])), series_s)
+            if t_end + 1e-9 >= hi:
+                try:
+                    fit = analysis.fit_removal(removal[removal["grain"] == grain], lo, hi).iloc[0]
+                except AnalysisError:
+                    continue
+                tt = np.array([lo, hi])
+                ax.plot(tt, fit["a"] * tt + fit["b"], ":", color=c, lw=2,
+                        label=f"eq 20 fit, {lo:g}-{hi:g} s: {fit['a']:.4f} t + {fit['b']:.3f}")
+        if seed_coat and experiments.seed_coat is not None:
+            sc = experiments.seed_coat[experiments.seed_coat["grain"] == grain]
+            for _, r in sc.iterrows():
+                u = r["uncertainty_pct"] if np.isfinite(r["uncertainty_pct"]) else 0.0
+                ax.axhspan(r["seed_coat_pct"] - u, r["seed_coat_pct"] + u, color="0.85", zorder=0)
+                ax.axhline(r["seed_coat_pct"], color="0.5", lw=1, zorder=0,
+                           label=f"seed coat content {r['seed_coat_pct']:g} % ({r['method']})")
+        ax.set_xlim(0, t_right * 1.03)
+        ax.set_ylim(bottom=0)
+        ax.set_xlabel("retention time t (s)")
+        ax.set_ylabel("material removed (%)  [eq 19]")
+        ax.set_title(f"{grain} ({VARIETIES.get(grain, grain)})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7.5, loc="upper left")
+    if title:
+        fig.suptitle(title)
+    return _save(fig, path)
+
+
+def plot_cup_curves(removal: pd.DataFrame, path, contacts: Optional[pd.DataFrame] = None) -> Path:
+    """% removed against time, one line per cup (colour by grain); with ``contacts``, a second
+    panel of each contacts quantity per cup."""
+    npanel = 2 if contacts is not None and len(contacts) else 1
+    fig, axes = plt.subplots(1, npanel, figsize=(6.2 * npanel, 4.4), squeeze=False)
+    ax = axes[0][0]
+    styles = ["-", "--", "-.", ":"]
+    grains = list(dict.fromkeys(removal["grain"]))
+    for (cup, grain), d in removal.groupby(["cup", "grain"], sort=True):
+        j = sorted(removal.loc[removal["grain"] == grain, "cup"].unique()).index(cup)
+        ax.plot(d["t_s"], d["pct_removed"], styles[j % 4], color=_colour(grain, grains.index(grain)),
+                lw=1.6, label=f"cup {cup} ({grain})")
+    ax.set_xlabel("retention time t (s)")
+    ax.set_ylabel("material removed (%)")
+    ax.set_title("material removed per cup")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    if npanel == 2:
+        ax = axes[0][1]
+        for q, dq in contacts.groupby("quantity"):
+            for (cup, grain), d in dq.groupby(["cup", "grain"], sort=True):
+                j = sorted(dq.loc[dq["grain"] == grain, "cup"].unique()).index(cup)
+                ax.plot(d["t_s"], d["value"], styles[j % 4],
+                        color=_colour(grain, grains.index(grain) if grain in grains else 0),
+                        lw=1.2, label=f"cup {cup} ({grain})")
+            ax.set_ylabel(q.replace("_", " "))
+        ax.set_xlabel("retention time t (s)")
+        ax.set_title("contacts.txt per cup")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+# --------------------------------------------------------------------------------------------
+# snapshots at the paper's stages
+# --------------------------------------------------------------------------------------------
+
+def _wall_climb(snap: pd.DataFrame, geom: CupGeometry, cup: int) -> float:
+    """Height (m) of the highest grain touching the downstream half of the cup wall."""
+    d = snap[snap["cup"] == cup]
+    if d.empty or "radius" not in d.columns:
+        return -np.inf
+    radial, down = geom.cup_frame(cup, d["x"].to_numpy(), d["y"].to_numpy())
+    dist = np.hypot(radial, down)
+    r = d["radius"].to_numpy()
+    near = (dist > geom.radius - 2.0 * r) & (down > 0)
+    return float(np.max(d["z"].to_numpy()[near])) if near.any() else -np.inf
+
+
+def stage_snapshots(snapshots: pd.DataFrame, stages: Dict[str, int], geom: CupGeometry,
+                    cup: int) -> pd.DataFrame:
+    """Choose the snapshot step shown for each of the paper's stages of ``cup``.
+
+    * generation: the last snapshot before consolidation begins;
+    * consolidation: the last snapshot before the disk spins up (the settled bed);
+    * first contact with the disk: the first snapshot once the disk turns;
+    * grains climbing the wall: from spin-up to the end, the snapshot in which a grain at the
+      downstream wall stands highest;
+    * steady circulation: the last snapshot of the dehulling stage.
+
+    Columns: ``stage label step rule``; ``step`` is -1 when no snapshot falls in the stage.
+    """
+    steps = np.array(sorted(snapshots["step"].unique()))
+
+    def within(lo, hi, include_hi=False):
+        return steps[(steps >= lo) & ((steps <= hi) if include_hi else (steps < hi))]
+
+    rows = []
+
+    def add(stage, step, rule):
+        label = dict(PAPER_STAGES)[stage]
+        rows.append({"stage": stage, "label": label, "step": int(step), "rule": rule})
+
+    s = stages
+    cand = within(s["generation"], s["consolidation"])
+    if len(cand):
+        add("generation", cand[-1], "last snapshot before consolidation")
+    else:  # generation took less than a dump interval: the grains as generated, falling
+        cand = within(s["consolidation"], s["spinup"])
+        add("generation", cand[0] if len(cand) else -1,
+            "first snapshot of consolidation (none during generation)")
+    cand = within(s["consolidation"], s["spinup"])
+    add("consolidation", cand[-1] if len(cand) else -1, "last snapshot before spin-up")
+    cand = within(s["spinup"], s["end"], include_hi=True)
+    first = cand[0] if len(cand) else -1
+    add("first_contact", first, "first snapshot once the disk turns")
+    last_dehull = within(s["dehulling"], s["end"], include_hi=True)
+    last_dehull = last_dehull[-1] if len(last_dehull) else -1
+    if len(cand):
+        # prefer a snapshot not already shown as first contact or steady circulation
+        pool = [st for st in cand if st not in (first, last_dehull)] or list(cand)
+        scores = [(_wall_climb(snapshots[snapshots["step"] == st], geom, cup), st) for st in pool]
+        best = max(scores, key=lambda p: (p[0], -p[1]))
+        climb = best[1] if np.isfinite(best[0]) else pool[len(pool) // 2]
+    else:
+        climb = -1
+    add("climbing", climb, "highest grain at the downstream wall, spin-up to end")
+    add("circulation", last_dehull, "last snapshot of dehulling")
+    return pd.DataFrame(rows)
+
+
+def plot_stage_snapshots(snapshots: pd.DataFrame, stages: Dict[str, int], geom: CupGeometry,
+                         cup: int, path, grain: str = "", dt: Optional[float] = None) -> Path:
+    """Top view (upper row) and side view (lower row) of the grains of ``cup`` at the five
+    stages of :func:`stage_snapshots`. Grains are drawn to scale, coloured by the share of their
+    own initial mass removed (``f_wear[1]``) when the dumps carry it."""
+    chosen = stage_snapshots(snapshots, stages, geom, cup)
+    have_wear = "f_wear[1]" in snapshots.columns and "mass" in snapshots.columns
+    cupsnap = snapshots[snapshots["cup"] == cup]
+    if cupsnap.empty:
+        raise AnalysisError(f"no grain of cup {cup} in the dumps")
+    if have_wear:
+        frac = 100.0 * cupsnap["f_wear[1]"] / (cupsnap["mass"] + cupsnap["f_wear[1]"])
+        vmax = float(frac.max()) if frac.notna().any() else 0.0
+        have_wear = vmax > 1e-9  # nothing removed yet in any snapshot: plain grain colours
+    cmap = plt.get_cmap("viridis")
+    fig, axes = plt.subplots(2, len(chosen), figsize=(3.3 * len(chosen), 5.3),
+                             gridspec_kw={"height_ratios": [1.0, 0.85]})
+    fig.subplots_adjust(hspace=0.28, wspace=0.3)
+    R, H, gap = geom.radius, geom.height, geom.gap
+    for j, row in enumerate(chosen.itertuples(index=False)):
+        top, side = axes[0][j], axes[1][j]
+        when = f"step {row.step}" if row.step >= 0 else "no snapshot"
+        if row.step >= 0 and dt:
+            when += f"  ({row.step * dt:.3g} s)"
+        top.set_title(f"{row.label}\n{when}", fontsize=9)
+        d = cupsnap[cupsnap["step"] == row.step]
+        top.add_patch(Circle((0, 0), R, fill=False, lw=1.5, color="k"))
+        side.add_patch(Rectangle((-R, gap), 2 * R, H, fill=False, lw=1.5, color="k"))
+        side.axhline(0.0, color="0.3", lw=3)
+        side.annotate("", xy=(0.8 * R, -0.003), xytext=(-0.8 * R, -0.003),
+                      arrowprops=dict(arrowstyle="->", color="0.3"))
+        side.text(0, -0.0055, "disk motion", ha="center", va="top", fontsize=7, color="0.3")
+        if len(d):
+            radial, down = geom.cup_frame(cup, d["x"].to_numpy(), d["y"].to_numpy())
+            r = d["radius"].to_numpy() if "radius" in d.columns else np.full(len(d), 0.0015)
+            if have_wear:
+                f = (100.0 * d["f_wear[1]"] / (d["mass"] + d["f_wear[1]"])).to_numpy() / vmax
+                # snapshots dumped before the wear fix existed have no f_wear: grain colour
+                colours = [cmap(v) if np.isfinite(v) else _colour(grain) for v in f]
+            else:
+                colours = [_colour(grain)] * len(d)
+            order = np.argsort(d["z"].to_numpy())  # draw low grains first (seen from above)
+            top.add_collection(PatchCollection(
+                [Circle((down[i], radial[i]), r[i]) for i in order],
+                facecolor=[colours[i] for i in order], edgecolor="k", lw=0.4))
+            order = np.argsort(radial)  # far grains first (seen from the side, inward)
+            side.add_collection(PatchCollection(
+                [Circle((down[i], d["z"].to_numpy()[i]), r[i]) for i in order],
+                facecolor=[colours[i] for i in order], edgecolor="k", lw=0.4))
+            top.text(0.02, 0.02, f"{len(d)} grain{'s' if len(d) != 1 else ''}", transform=top.transAxes, fontsize=7)
+        for ax in (top, side):
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=7)
+        top.set_xlim(-1.1 * R, 1.1 * R)
+        top.set_ylim(-1.1 * R, 1.1 * R)
+        side.set_xlim(-1.1 * R, 1.1 * R)
+        side.set_ylim(-0.008, gap + H + 0.002)
+        top.set_xlabel("downstream (m)", fontsize=7)
+        side.set_xlabel("downstream (m)", fontsize=7)
+        if j == 0:
+            top.set_ylabel("outward (m)", fontsize=7)
+            side.set_ylabel("height over the disk z (m)", fontsize=7)
+    fig.suptitle(f"cup {cup}{f' ({grain})' if grain else ''}: top view (above), side view "
+                 f"(below)", fontsize=11)
+    if have_wear:
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
+        cb = fig.colorbar(sm, ax=axes, shrink=0.6, pad=0.01)
+        cb.set_label("grain mass removed (% of its initial mass)", fontsize=8)
+    return _save(fig, path)

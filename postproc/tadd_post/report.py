@@ -1,0 +1,266 @@
+"""``RUN_DIR/report.md``: the run, % removed vs time, the eq 20 fits beside Table 3, the
+comparison with the experiments (t-test over replicate cups), final grains, disk contacts and
+the plots (written to ``RUN_DIR/plots/``)."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+from pathlib import Path
+from typing import List, Optional, Sequence
+
+import numpy as np
+import pandas as pd
+
+from . import __version__, analysis, plots
+from .experiments import ExperimentData
+from .runs import Run
+
+#: the paper's mean grain-disk contacts at 1500 rpm (Results, effect of disk speed)
+PAPER_DISK_CONTACTS_1500RPM = {"sorghum": 22, "millet": 27}
+#: section headings, in order (tests check each is there)
+SECTIONS = (
+    "Run",
+    "Material removed vs time",
+    "Eq 20 fits (Table 3 layout)",
+    "Comparison with the experiments",
+    "Final grains",
+    "Disk contacts",
+    "Plots",
+    "Sources and caveats",
+)
+
+
+def fmt(v, digits: int = 3) -> str:
+    """A number for a table: '-' for NaN/None, integers as such, else `digits` significant."""
+    if v is None:
+        return "-"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    v = float(v)
+    if not math.isfinite(v):
+        return "-"
+    if v == 0:
+        return "0"
+    if v == round(v) and abs(v) < 1e7:
+        return str(int(round(v)))
+    if 10 ** digits <= abs(v) < 1e7:
+        return f"{v:.0f}"
+    return f"{v:.{digits}g}"
+
+
+def md_table(df: pd.DataFrame, headers: Optional[Sequence[str]] = None,
+             digits: int = 3) -> str:
+    headers = list(headers) if headers is not None else [str(c) for c in df.columns]
+    lines = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    for row in df.itertuples(index=False):
+        lines.append("| " + " | ".join(fmt(v, digits).replace("|", "/") for v in row) + " |")
+    return "\n".join(lines)
+
+
+def experiment_times(experiments: ExperimentData, grains: Sequence[str]) -> List[float]:
+    e = experiments.removal
+    return sorted(set(e.loc[e["grain"].isin(grains), "retention_s"]))
+
+
+def write_report(run_dir, experiments: ExperimentData, output: Optional[os.PathLike] = None,
+                 cups: Optional[Sequence[int]] = None) -> Path:
+    """Write the report of one run folder and its plots; returns the report's path.
+
+    ``cups``: the cups whose snapshots are drawn (default: the first cup of each grain)."""
+    run = Run(run_dir)
+    out = Path(output) if output is not None else run.path("report.md")
+    plot_dir = out.parent / "plots"
+    info = run.info
+    removal = run.removal()
+    stages = run.stages()
+    log = run.log()
+    final = run.final_grains()
+    contacts = run.contacts()
+    snapshots = run.snapshots()
+    grains = info.grain_types
+    geom = info.geometry()
+    now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    md: List[str] = [f"# TADD dehulling report: {run.label}", "",
+                     f"Run folder `{run.run_dir}`; written by tadd-post {__version__} on {now}. "
+                     f"Experiment data: `{experiments.source}`.", ""]
+
+    # --- Run -------------------------------------------------------------------------------
+    md += ["## Run", ""]
+    cup_rows = pd.DataFrame([{"cup": k, "grain": info.cups[k], "grains": info.grains_per_cup[k]}
+                             for k in sorted(info.cups)])
+    md += [md_table(cup_rows, ["cup", "grain", "grains (run_info)"]), ""]
+    md += [f"- disk speed {fmt(info.rpm)} rpm; retention {fmt(info.retention)} s; time step "
+           f"{fmt(info.dt)} s; abrasive scale {info.scale:.6g}; dehulling clock starts at step "
+           f"{info.dehull_start_step}"]
+    for k, v in sorted(info.extra.items()):
+        md.append(f"- {k}: {v}")
+    md.append("")
+    st = pd.DataFrame([{"stage": k, "step": v, "time": v * info.dt} for k, v in stages.items()])
+    md += [md_table(st, ["stage", "starts at step", "simulated time (s)"]), ""]
+    if stages["dehulling"] != info.dehull_start_step:
+        md += [f"**Note:** stages.txt starts dehulling at step {stages['dehulling']}, run_info.txt "
+               f"at step {info.dehull_start_step}.", ""]
+    md += [f"LIGGGHTS log: {log['run'].nunique()} runs with thermo output, all finished.", ""]
+    if "Step" in log.columns:
+        first = log.groupby("run")["Step"].first()
+        order = list(stages)
+
+        def stage_of(step):
+            inside = [k for k in order if stages[k] <= step]
+            return inside[-1] if inside else "before generation"
+
+        per_run = pd.DataFrame({"run": first.index, "stage": [stage_of(v) for v in first],
+                                "first_step": first.values,
+                                "last_step": log.groupby("run")["Step"].last().values})
+        if "Atoms" in log.columns:
+            per_run["atoms"] = log.groupby("run")["Atoms"].last().values
+        agg = {"runs": ("run", "size"), "first_run": ("run", "first"), "last_run": ("run", "last"),
+               "first_step": ("first_step", "first"), "last_step": ("last_step", "last")}
+        if "atoms" in per_run:
+            agg["atoms_at_end"] = ("atoms", "last")
+        by_stage = per_run.groupby("stage", sort=False).agg(**agg).reset_index()
+        md += [md_table(by_stage, ["stage (by first step)", "runs", "first run", "last run",
+                                   "first step", "last step"] +
+                        (["atoms at end"] if "atoms" in per_run else [])), ""]
+    if log.attrs.get("skipped_lines"):
+        md += [f"The log has {len(log.attrs['skipped_lines'])} message line(s) inside thermo "
+               "blocks (e.g. warnings); first: `" + log.attrs["skipped_lines"][0][1][:100] + "`.", ""]
+
+    # --- removal ----------------------------------------------------------------------------
+    md += ["## Material removed vs time", "",
+           "Eq 19: % material removed = (initial - final sample weight) / initial x 100, per cup "
+           "(`removal.txt`), linearly interpolated to the experiment times. Cups holding the same "
+           "grain are replicates: mean, standard deviation (ddof = 1), range.", ""]
+    times = [t for t in experiment_times(experiments, grains)]
+    times = sorted(set(times) | {float(removal["t_s"].max())})
+    summ = analysis.summarize_at(removal, times)
+    at = analysis.removal_at(removal, times)
+    wide = at.pivot_table(index=["grain", "t_s"], columns="cup", values="pct_removed",
+                          aggfunc="first")
+    tab = summ[["grain", "t_s", "n_cups", "mean", "std", "min", "max"]].copy()
+    cup_cols = []
+    for cup in sorted(at["cup"].unique()):
+        col = f"cup {cup}"
+        tab[col] = [wide.loc[(g, t), cup] if (g, t) in wide.index else np.nan
+                    for g, t in zip(tab["grain"], tab["t_s"])]
+        cup_cols.append(col)
+    pooled = run.removal_pooled()
+    tab["pooled"] = [analysis.removal_at(pooled.assign(cup=0)[pooled["grain"] == g], [t])
+                     ["pct_removed"].iloc[0] for g, t in zip(tab["grain"], tab["t_s"])]
+    md += [md_table(tab, ["grain", "t (s)", "cups", "mean %", "sd", "min", "max"] + cup_cols
+                    + ["all cups of grain (v_pct_<grain>)"]), "",
+           "A '-' is a time the run did not reach or a cup of the other grain.", ""]
+
+    # --- eq 20 ------------------------------------------------------------------------------
+    md += ["## Eq 20 fits (Table 3 layout)", "",
+           "Y = a t + b, least squares over the replicate-mean curve within each series' window "
+           "(its first experiment time to its length). Experiment and the paper's own "
+           "simulation as printed in Table 3.", ""]
+    t3 = analysis.table3(removal, experiments)
+    t3_out = t3[["grain", "series_s", "window", "exp_a", "exp_b", "exp_r2", "sim_a", "sim_b",
+                 "sim_r2", "paper_a", "paper_b", "paper_r2", "status"]]
+    md += [md_table(t3_out, ["grain", "series (s)", "window", "exp. a", "exp. b", "exp. R2",
+                             "this run a", "this run b", "this run R2", "paper sim. a",
+                             "paper sim. b", "paper sim. R2", "status"], digits=4), ""]
+    lo, hi = 0.0, float(removal["t_s"].max())
+    per_cup = analysis.fit_removal(removal, lo, hi, by="cup")
+    md += [f"Per cup, whole dehulling ({lo:g}-{hi:g} s):", "",
+           md_table(per_cup[["grain", "cup", "n", "a", "b", "r2"]],
+                    ["grain", "cup", "samples", "a (%/s)", "b (%)", "R2"], digits=4), ""]
+
+    # --- comparison -------------------------------------------------------------------------
+    md += ["## Comparison with the experiments", "",
+           "At each experiment time: simulated replicate mean vs experiment, difference in "
+           "percentage points (simulated - experiment), and a t-test over the replicate cups "
+           f"(one-sample against the experiment value; Welch when the experiment has replicate "
+           f"weighings), at P < {analysis.ALPHA:g}, as the paper did. With fewer than "
+           f"{analysis.MIN_REPLICATES_FOR_TTEST} cups no t-test is done; the table says so.", ""]
+    cmp = analysis.compare(removal, experiments)
+    md += [md_table(cmp[["grain", "series_s", "t_s", "kind", "exp_pct", "sim_n", "sim_mean",
+                         "sim_std", "diff_pp", "t", "p", "note"]],
+                    ["grain", "series (s)", "t (s)", "exp. kind", "exp. %", "cups", "sim. mean %",
+                     "sim. sd", "diff (pp)", "t", "p", "t-test"]), ""]
+    few = sorted({g for g, n in zip(cmp["grain"], cmp["sim_n"])
+                  if 0 < n < analysis.MIN_REPLICATES_FOR_TTEST})
+    if few:
+        md += [f"**Too few replicates:** {', '.join(few)} has fewer than "
+               f"{analysis.MIN_REPLICATES_FOR_TTEST} cups, so its difference cannot be tested.", ""]
+    if experiments.seed_coat is not None:
+        for _, r in experiments.seed_coat.iterrows():
+            if r["grain"] not in grains:
+                continue
+            end = summ[(summ["grain"] == r["grain"])].sort_values("t_s").iloc[-1]
+            md += [f"Seed coat content of {r['grain']} ({r['variety']}, {r['method']}): "
+                   f"{fmt(r['seed_coat_pct'])} +- {fmt(r['uncertainty_pct'])} %; this run removed "
+                   f"{fmt(end['mean'])} % at {fmt(end['t_s'])} s.", ""]
+
+    # --- final grains -----------------------------------------------------------------------
+    md += ["## Final grains", "",
+           "From `grains_final.txt`: eq 19 per cup from the grains' removed mass `f_wear[1]` "
+           "over their initial mass (mass + f_wear[1]); hull left `f_wear[3]` as % of the "
+           "initial mass; mean radius now and initially (`f_wear[2]`).", ""]
+    fin = analysis.final_removal(final)
+    last = removal.sort_values("t_s").groupby("cup").last()["pct_removed"]
+    fin["removal_txt"] = fin["cup"].map(last)
+    fin["grains_run_info"] = fin["cup"].map(info.grains_per_cup)
+    md += [md_table(fin[["cup", "grain", "n_grains", "grains_run_info", "pct_removed",
+                         "removal_txt", "hull_left_pct", "radius_mean_m", "radius0_mean_m"]],
+                    ["cup", "grain", "grains", "grains (run_info)", "% removed (dump)",
+                     "% removed (removal.txt, last)", "hull left %", "mean radius (m)",
+                     "initial radius (m)"], digits=4), ""]
+    lost = fin[fin["n_grains"] != fin["grains_run_info"]]
+    if len(lost):
+        md += [f"**Note:** grain count differs from run_info.txt in cup(s) "
+               f"{', '.join(map(str, lost['cup']))}.", ""]
+
+    # --- contacts ---------------------------------------------------------------------------
+    md += ["## Disk contacts", "",
+           "Mean over the dehulling stage of each `contacts.txt` quantity per cup. The paper "
+           "reports a mean of 22 (sorghum) and 27 (millet) grain-disk contacts at 1500 rpm, "
+           "without saying per what; compare trends, not values.", ""]
+    cs = analysis.contacts_summary(contacts)
+    md += [md_table(cs, ["quantity", "grain", "cup", "samples", "mean", "sd"]), ""]
+    per_grain = cs.groupby(["quantity", "grain"])["mean"].mean().reset_index()
+    per_grain["paper_1500rpm"] = per_grain["grain"].map(PAPER_DISK_CONTACTS_1500RPM)
+    md += [md_table(per_grain, ["quantity", "grain", "mean over cups", "paper, 1500 rpm"]), ""]
+
+    # --- plots ------------------------------------------------------------------------------
+    md += ["## Plots", ""]
+    p1 = plots.plot_removal_vs_time(removal, experiments, plot_dir / "removal_vs_time.png",
+                                    title=f"{run.label}: material removed vs retention time")
+    p2 = plots.plot_cup_curves(removal, plot_dir / "cup_curves.png", contacts=contacts)
+    md += ["Material removed vs time, one panel per grain, with the experiment points and the "
+           "eq 20 lines:", "", f"![removal vs time]({os.path.relpath(p1, out.parent)})", "",
+           "Per cup:", "", f"![per-cup curves]({os.path.relpath(p2, out.parent)})", ""]
+    if cups is None:
+        cups = [info.cups_of(g)[0] for g in grains]
+    for cup in cups:
+        p = plots.plot_stage_snapshots(snapshots, stages, geom, cup,
+                                       plot_dir / f"snapshots_cup{cup}.png",
+                                       grain=info.cups.get(cup, ""), dt=info.dt)
+        chosen = plots.stage_snapshots(snapshots, stages, geom, cup)
+        md += [f"Cup {cup} ({info.cups.get(cup, '?')}) at the paper's stages (Figure 1), from "
+               f"`dump/`:", "", f"![snapshots of cup {cup}]({os.path.relpath(p, out.parent)})", "",
+               md_table(chosen[["label", "step", "rule"]], ["stage", "snapshot step",
+                                                            "how chosen"]), ""]
+
+    # --- sources ----------------------------------------------------------------------------
+    md += ["## Sources and caveats", "",
+           "- Experiment values are read from the paper's eq 20 fits (Table 3), evaluated at the "
+           "retention times, not raw weighings; a and b are printed to two decimals, so a = 0.04 "
+           "may be anything from 0.035 to 0.045 (+-0.3 percentage points at 60 s).",
+           "- The 8.5 % removed from sorghum at 240 s is a sentence of the paper, and differs "
+           "from the 240 s fit at 240 s (7.68 %).",
+           "- The paper's t-test is not described beyond 'P < 0.05'; here the replicate cups are "
+           "tested against the experiment value.", ""]
+    for _, r in experiments.removal.drop_duplicates("source").iterrows():
+        md.append(f"- `{r['kind']}`: {r['source']}")
+    md.append("")
+    out.write_text("\n".join(md))
+    return out

@@ -1,0 +1,376 @@
+"""A run folder written by ``decks/in.tadd``, read into tidy tables.
+
+Layout (the contract with the decks)::
+
+    RUN_DIR/run_info.txt      key value: cup1..cup6, grains_cup1..6, rpm, retention, scale, dt,
+                              dehull_start_step (and any other keys)
+    RUN_DIR/stages.txt        key step: generation, consolidation, spinup, dehulling, end
+    RUN_DIR/log.liggghts      the LIGGGHTS log
+    RUN_DIR/removal.txt       fix ave/time: TimeStep v_t_dehull v_pct_cup1..6 v_pct_<grain>
+    RUN_DIR/contacts.txt      fix ave/time: TimeStep v_t_dehull v_disk_contacts_cup1..6
+    RUN_DIR/grains_final.txt  dump custom: id type x y z radius mass f_wear[1] f_wear[2] f_wear[3]
+    RUN_DIR/dump/grains_*.vtk dump custom/vtk (and/or dump/grains_*.txt, dump custom)
+
+Grains of atom type k are in cup k; cups holding the same grain are replicates.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numpy as np
+import pandas as pd
+
+from . import readers
+from .errors import FileFormatError, MissingFileError, RunFolderError, TaddPostError
+
+EMPTY = "empty"
+KNOWN_GRAINS = ("sorghum", "millet")
+STAGES = ("generation", "consolidation", "spinup", "dehulling", "end")
+FINAL_COLUMNS = ("id", "type", "x", "y", "z", "radius", "mass", "f_wear[1]", "f_wear[2]",
+                 "f_wear[3]")
+
+
+@dataclass(frozen=True)
+class CupGeometry:
+    """Where the cups stand over the disk (defaults of decks/in.tadd; run_info may override
+    with the keys ``cup_circle_radius``, ``cup_radius``, ``cup_height``, ``cup_gap``).
+
+    Cup k has its axis at radius ``centre_radius`` and angle (k-1)*360/n_cups degrees from +x;
+    its wall runs from ``gap`` to ``gap + height`` above the disk at z = 0. The disk turns
+    counter-clockwise seen from +z (positive rpm), so at a cup the disk surface moves along
+    (-sin a, cos a): that is the cup's *downstream* direction.
+    """
+
+    centre_radius: float = 0.08
+    radius: float = 0.025
+    height: float = 0.035
+    gap: float = 0.0005
+    n_cups: int = 6
+
+    def centre(self, cup: int) -> np.ndarray:
+        a = self.angle(cup)
+        return np.array([self.centre_radius * math.cos(a), self.centre_radius * math.sin(a)])
+
+    def angle(self, cup: int) -> float:
+        return 2.0 * math.pi * (cup - 1) / self.n_cups
+
+    def cup_frame(self, cup: int, x: np.ndarray, y: np.ndarray):
+        """Grain positions in the frame of cup ``cup``: (radial, downstream) offsets from its
+        axis, in metres."""
+        a = self.angle(cup)
+        cx, cy = self.centre(cup)
+        dx, dy = np.asarray(x) - cx, np.asarray(y) - cy
+        radial = dx * math.cos(a) + dy * math.sin(a)
+        downstream = -dx * math.sin(a) + dy * math.cos(a)
+        return radial, downstream
+
+
+@dataclass
+class RunInfo:
+    """The parsed ``run_info.txt``."""
+
+    path: Path
+    cups: Dict[int, str]
+    grains_per_cup: Dict[int, int]
+    rpm: float
+    retention: float
+    scale: float
+    dt: float
+    dehull_start_step: int
+    extra: Dict[str, str] = field(default_factory=dict)
+
+    @property
+    def grain_types(self) -> List[str]:
+        """Grains present, in the order of their first cup."""
+        out: List[str] = []
+        for k in sorted(self.cups):
+            g = self.cups[k]
+            if g != EMPTY and g not in out:
+                out.append(g)
+        return out
+
+    def cups_of(self, grain: str) -> List[int]:
+        return [k for k in sorted(self.cups) if self.cups[k] == grain]
+
+    @property
+    def filled_cups(self) -> List[int]:
+        return [k for k in sorted(self.cups) if self.cups[k] != EMPTY]
+
+    def geometry(self) -> CupGeometry:
+        kw = {}
+        for key, attr in (("cup_circle_radius", "centre_radius"),
+                          ("cup_centre_radius", "centre_radius"), ("cup_radius", "radius"),
+                          ("cup_height", "height"), ("cup_gap", "gap")):
+            if key in self.extra:
+                kw[attr] = _positive_float(self.path, key, self.extra[key])
+        return CupGeometry(n_cups=max(len(self.cups), 1), **kw)
+
+
+def _positive_float(path: Path, key: str, value: str, allow_zero: bool = False) -> float:
+    try:
+        v = float(value.split()[0])
+    except (ValueError, IndexError):
+        raise FileFormatError(path, f"{key} should be a number, found {value!r}") from None
+    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
+        raise FileFormatError(path, f"{key} should be a {'non-negative' if allow_zero else 'positive'}"
+                                    f" number, found {value!r}")
+    return v
+
+
+def _integer(path: Path, key: str, value: str, minimum: int = 0) -> int:
+    try:
+        v = int(value.split()[0])
+    except (ValueError, IndexError):
+        raise FileFormatError(path, f"{key} should be an integer, found {value!r}") from None
+    if v < minimum:
+        raise FileFormatError(path, f"{key} should be at least {minimum}, found {v}")
+    return v
+
+
+def read_run_info(path) -> RunInfo:
+    """Parse and check ``run_info.txt`` (see the module docstring)."""
+    path = Path(path)
+    kv = readers.read_key_values(path, "run_info file")
+    cup_keys = sorted((int(m.group(1)) for m in (re.fullmatch(r"cup(\d+)", k) for k in kv) if m))
+    if not cup_keys:
+        raise FileFormatError(path, "no cup1 .. cup6 lines: which grain is in which cup?")
+    if cup_keys != list(range(1, len(cup_keys) + 1)):
+        raise FileFormatError(path, f"cups should be numbered 1..N without gaps, found {cup_keys}")
+    orphans = sorted(k for k in kv if re.fullmatch(r"grains_cup\d+", k)
+                     and int(k[len("grains_cup"):]) not in cup_keys)
+    if orphans:
+        raise FileFormatError(path, f"{orphans[0]} names no cup (no line {orphans[0][7:]})")
+    cups: Dict[int, str] = {}
+    grains: Dict[int, int] = {}
+    for k in cup_keys:
+        g = kv[f"cup{k}"].strip().lower()
+        if g != EMPTY and g not in KNOWN_GRAINS:
+            raise FileFormatError(path, f"cup{k} holds {kv[f'cup{k}']!r}; expected one of "
+                                        f"{', '.join(KNOWN_GRAINS + (EMPTY,))}")
+        cups[k] = g
+        key = f"grains_cup{k}"
+        if key not in kv:
+            raise FileFormatError(path, f"{key} missing (number of grains in cup {k})")
+        grains[k] = _integer(path, key, kv[key])
+        if g == EMPTY and grains[k] != 0:
+            raise FileFormatError(path, f"cup{k} is empty but {key} is {grains[k]}")
+        if g != EMPTY and grains[k] == 0:
+            raise FileFormatError(path, f"cup{k} holds {g} but {key} is 0")
+    required = ("rpm", "retention", "scale", "dt", "dehull_start_step")
+    missing = [k for k in required if k not in kv]
+    if missing:
+        raise FileFormatError(path, f"missing key(s): {', '.join(missing)}")
+    used = set(required) | {f"cup{k}" for k in cup_keys} | {f"grains_cup{k}" for k in cup_keys}
+    info = RunInfo(
+        path=path,
+        cups=cups,
+        grains_per_cup=grains,
+        rpm=_positive_float(path, "rpm", kv["rpm"], allow_zero=True),
+        retention=_positive_float(path, "retention", kv["retention"]),
+        scale=_positive_float(path, "scale", kv["scale"], allow_zero=True),
+        dt=_positive_float(path, "dt", kv["dt"]),
+        dehull_start_step=_integer(path, "dehull_start_step", kv["dehull_start_step"]),
+        extra={k: v for k, v in kv.items() if k not in used},
+    )
+    if not info.grain_types:
+        raise FileFormatError(path, "every cup is empty")
+    return info
+
+
+def read_stages(path) -> Dict[str, int]:
+    """Parse ``stages.txt``: the step at which each stage began, in stage order."""
+    path = Path(path)
+    kv = readers.read_key_values(path, "stages file")
+    missing = [s for s in STAGES if s not in kv]
+    if missing:
+        raise FileFormatError(path, f"missing stage(s): {', '.join(missing)} (expected "
+                                    f"{', '.join(STAGES)})")
+    stages = {s: _integer(path, s, kv[s]) for s in STAGES}
+    for a, b in zip(STAGES, STAGES[1:]):
+        if stages[b] < stages[a]:
+            raise FileFormatError(path, f"stage {b} (step {stages[b]}) starts before {a} "
+                                        f"(step {stages[a]})")
+    return stages
+
+
+_PCT = re.compile(r"^v_pct_cup(\d+)$")
+
+
+class Run:
+    """One run folder. Files are read when first asked for, and then kept."""
+
+    def __init__(self, run_dir):
+        self.run_dir = Path(run_dir)
+        if not self.run_dir.is_dir():
+            raise RunFolderError(self.run_dir, "run folder not found")
+        self.info = read_run_info(self.path("run_info.txt"))
+        self._cache: Dict[str, object] = {}
+
+    def path(self, name: str) -> Path:
+        return self.run_dir / name
+
+    def __repr__(self) -> str:
+        return f"Run({str(self.run_dir)!r})"
+
+    @property
+    def label(self) -> str:
+        return self.run_dir.name or str(self.run_dir)
+
+    # --- removal ------------------------------------------------------------------------------
+    def removal_table(self) -> pd.DataFrame:
+        """``removal.txt`` as LIGGGHTS wrote it (checked against run_info)."""
+        if "removal_raw" not in self._cache:
+            path = self.path("removal.txt")
+            df = readers.read_ave_time(path)
+            needed = ["v_t_dehull"] + [f"v_pct_cup{k}" for k in sorted(self.info.cups)]
+            needed += [f"v_pct_{g}" for g in self.info.grain_types]
+            missing = [c for c in needed if c not in df.columns]
+            if missing:
+                raise FileFormatError(path, f"missing column(s) {', '.join(missing)} (run_info "
+                                            f"has cups {sorted(self.info.cups)} holding "
+                                            f"{', '.join(self.info.grain_types)})")
+            for k, g in self.info.cups.items():
+                col = f"v_pct_cup{k}"
+                if g == EMPTY and np.any(np.abs(df[col].to_numpy()) > 0):
+                    raise RunFolderError(self.run_dir, f"cup {k} is empty in run_info.txt but "
+                                                       f"removal.txt gives it up to "
+                                                       f"{df[col].abs().max():g} % removed")
+            if np.any(np.diff(df["v_t_dehull"].to_numpy()) < 0):
+                raise FileFormatError(path, "v_t_dehull goes backwards with TimeStep")
+            self._cache["removal_raw"] = df
+        return self._cache["removal_raw"]
+
+    def removal(self) -> pd.DataFrame:
+        """% material removed (eq 19) per cup: tidy columns ``step t_s cup grain pct_removed``,
+        filled cups only, samples with t_s >= 0 (the dehulling clock has started)."""
+        if "removal" not in self._cache:
+            df = self.removal_table()
+            df = df[df["v_t_dehull"] >= 0]
+            frames = []
+            for k in self.info.filled_cups:
+                frames.append(pd.DataFrame({
+                    "step": df["TimeStep"].to_numpy(),
+                    "t_s": df["v_t_dehull"].to_numpy(),
+                    "cup": k,
+                    "grain": self.info.cups[k],
+                    "pct_removed": df[f"v_pct_cup{k}"].to_numpy(),
+                }))
+            out = pd.concat(frames, ignore_index=True)
+            if out.empty:
+                raise FileFormatError(self.path("removal.txt"), "no sample with v_t_dehull >= 0")
+            self._cache["removal"] = out
+        return self._cache["removal"]
+
+    def removal_pooled(self) -> pd.DataFrame:
+        """% removed over all cups of a grain (``v_pct_<grain>``): ``step t_s grain pct_removed``."""
+        df = self.removal_table()
+        df = df[df["v_t_dehull"] >= 0]
+        frames = [pd.DataFrame({"step": df["TimeStep"].to_numpy(), "t_s": df["v_t_dehull"].to_numpy(),
+                                "grain": g, "pct_removed": df[f"v_pct_{g}"].to_numpy()})
+                  for g in self.info.grain_types]
+        return pd.concat(frames, ignore_index=True)
+
+    @property
+    def t_end(self) -> float:
+        """Last dehulling time in removal.txt (s)."""
+        return float(self.removal()["t_s"].max())
+
+    # --- other files --------------------------------------------------------------------------
+    def stages(self) -> Dict[str, int]:
+        if "stages" not in self._cache:
+            self._cache["stages"] = read_stages(self.path("stages.txt"))
+        return self._cache["stages"]
+
+    def log(self, allow_unfinished: bool = False) -> pd.DataFrame:
+        key = f"log{allow_unfinished}"
+        if key not in self._cache:
+            self._cache[key] = readers.read_log(self.path("log.liggghts"),
+                                                allow_unfinished=allow_unfinished)
+        return self._cache[key]
+
+    def contacts(self) -> pd.DataFrame:
+        """``contacts.txt`` per cup, tidy: ``step t_s cup grain quantity value`` (quantity is the
+        column name without ``v_`` and ``_cupK``, e.g. ``disk_contacts``)."""
+        if "contacts" not in self._cache:
+            path = self.path("contacts.txt")
+            df = readers.read_ave_time(path)
+            if "v_t_dehull" not in df.columns:
+                raise FileFormatError(path, "missing column v_t_dehull")
+            frames = []
+            for col in df.columns:
+                m = re.fullmatch(r"v_(.+)_cup(\d+)", col)
+                if not m:
+                    continue
+                cup = int(m.group(2))
+                if cup not in self.info.cups:
+                    raise FileFormatError(path, f"column {col} names cup {cup}, run_info has "
+                                                f"cups {sorted(self.info.cups)}")
+                if self.info.cups[cup] == EMPTY:
+                    continue
+                frames.append(pd.DataFrame({
+                    "step": df["TimeStep"].to_numpy(), "t_s": df["v_t_dehull"].to_numpy(),
+                    "cup": cup, "grain": self.info.cups[cup], "quantity": m.group(1),
+                    "value": df[col].to_numpy()}))
+            if not frames:
+                raise FileFormatError(path, "no per-cup column (v_<name>_cup<k>)")
+            self._cache["contacts"] = pd.concat(frames, ignore_index=True)
+        return self._cache["contacts"]
+
+    def final_grains(self) -> pd.DataFrame:
+        """``grains_final.txt``: the last snapshot, one row per grain, with ``cup = type``."""
+        if "final" not in self._cache:
+            path = self.path("grains_final.txt")
+            df = readers.read_dump(path)
+            missing = [c for c in FINAL_COLUMNS if c not in df.columns]
+            if missing:
+                raise FileFormatError(path, f"missing column(s) {', '.join(missing)}")
+            steps = df["step"].unique()
+            if len(steps) != 1:
+                raise FileFormatError(path, f"expected one snapshot, found {len(steps)}")
+            df = df.copy()
+            df["cup"] = df["type"]
+            bad = sorted(set(df["cup"]) - set(self.info.filled_cups))
+            if bad:
+                raise RunFolderError(self.run_dir, f"grains_final.txt has grains of type(s) {bad}"
+                                                   f", which run_info.txt says are not filled cups")
+            df["grain"] = df["cup"].map(self.info.cups)
+            self._cache["final"] = df
+        return self._cache["final"]
+
+    def snapshot_files(self) -> List[Path]:
+        """Grain dumps under ``dump/``: the ``dump custom`` text files if there are any, else the
+        VTK files (``_boundingBox`` files left out)."""
+        d = self.path("dump")
+        if not d.is_dir():
+            raise MissingFileError(d, "dump folder")
+        txt = sorted(d.glob("grains_*.txt"))
+        if txt:
+            return txt
+        vtk = [f for f in sorted(d.glob("grains_*.vt[kpu]")) if "boundingBox" not in f.name]
+        if not vtk:
+            raise MissingFileError(d / "grains_*.vtk", "grain dump (dump/grains_*.txt or .vtk)")
+        return vtk
+
+    def snapshots(self) -> pd.DataFrame:
+        """Every grain snapshot under ``dump/``, tidy, with ``cup = type``."""
+        if "snapshots" not in self._cache:
+            df = readers.read_grain_dumps(self.snapshot_files())
+            for col in ("type", "x", "y", "z"):
+                if col not in df.columns:
+                    raise FileFormatError(self.path("dump"), f"grain dumps lack column {col!r}")
+            df = df.copy()
+            df["cup"] = df["type"]
+            self._cache["snapshots"] = df
+        return self._cache["snapshots"]
+
+
+def load_runs(run_dirs) -> List[Run]:
+    runs = [Run(d) for d in run_dirs]
+    if not runs:
+        raise TaddPostError("no run folder given")
+    return runs

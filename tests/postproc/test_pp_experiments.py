@@ -1,0 +1,102 @@
+"""The paper's experiment data in data/experiments and the validation of a user's CSV."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from conftest import PAPER_DATA
+from tadd_post import experiments
+from tadd_post.errors import EmptyFileError, ExperimentDataError, MissingFileError
+
+HEADER = "grain,series_s,retention_s,pct_removed,uncertainty_pct,kind,source"
+
+
+def test_paper_removal_is_table3_fits_evaluated():
+    exp = experiments.load(PAPER_DATA)
+    fits = pd.read_csv(PAPER_DATA / "table3_fits.csv")
+    fit_rows = exp.removal[exp.removal["kind"] == "fit"]
+    assert set(fit_rows["grain"]) == {"sorghum", "millet"}
+    for _, r in fit_rows.iterrows():
+        f = fits[(fits.grain == r.grain) & (fits.series_s == r.series_s)
+                 & (fits.fitted_to == "experiment")].iloc[0]
+        assert r.pct_removed == pytest.approx(f.a * r.retention_s + f.b, abs=1e-9)
+        assert "Table 3" in r.source and np.isnan(r.uncertainty_pct)
+    times = {s: sorted(set(d["retention_s"])) for s, d in fit_rows.groupby("series_s")}
+    assert times == {60.0: [15, 30, 45, 60], 240.0: [15, 30, 45, 60, 240]}
+
+
+def test_paper_sentences():
+    exp = experiments.load(PAPER_DATA)
+    m = exp.removal[exp.removal["kind"] == "measured"]
+    assert len(m) == 1
+    r = m.iloc[0]
+    assert (r.grain, r.retention_s, r.pct_removed) == ("sorghum", 240, 8.5)
+    sc = exp.seed_coat.iloc[0]
+    assert (sc.grain, sc.seed_coat_pct, sc.uncertainty_pct) == ("sorghum", 8.3, 0.2)
+    assert exp.fit("millet", 240)["b"] == 0.56
+    assert exp.fit("sorghum", 60, "simulation")["b"] == 0.04
+
+
+def test_readme_says_fits_not_weighings():
+    text = (PAPER_DATA / "README.md").read_text()
+    assert "not from raw weighings" in text
+
+
+def _csv(tmp_path, body, header=HEADER, name="mine.csv"):
+    p = tmp_path / name
+    p.write_text(header + "\n" + body)
+    return p
+
+
+def test_user_csv_roundtrip(tmp_path):
+    p = _csv(tmp_path, "Sorghum,60,15,0.8,0.05,measured,my lab\nsorghum,60,15,0.9,,measured,my lab\n")
+    exp = experiments.load_any(p)
+    assert list(exp.removal["pct_removed"]) == [0.8, 0.9]
+    assert exp.removal["grain"].unique().tolist() == ["sorghum"]
+    assert np.isnan(exp.removal["uncertainty_pct"].iloc[1])
+    assert exp.fits is None
+
+
+@pytest.mark.parametrize("header,body,message", [
+    (HEADER + ",colour", "sorghum,60,15,0.8,,fit,x,red\n", r"line 1: unknown column\(s\) 'colour'"),
+    ("grain,series_s,retention_s,pct_removed,kind,source", "sorghum,60,15,0.8,fit,x\n",
+     r"missing column\(s\) uncertainty_pct"),
+    (HEADER, "sorghum,60,15,,,fit,x\n", "line 2: missing value in column 'pct_removed'"),
+    (HEADER, "sorghum,60,15,0.8,,fit,\n", "missing value in column 'source'"),
+    (HEADER, "sorghum,60,-15,0.8,,fit,x\n", "line 2: column 'retention_s': negative value -15"),
+    (HEADER, "sorghum,60,15,abc,,fit,x\n", "'abc' is not a number"),
+    (HEADER, "sorghum,60,90,0.8,,fit,x\n", "beyond its series"),
+    (HEADER, "sorghum,60,15,0.8,,guess,x\n", "'guess' is not one of fit, measured"),
+    (HEADER, "sorghum,60,15,0.8,,fit\n", "6 fields, the header has 7"),
+    (HEADER, "sorghum,60,15,120,,fit,x\n", "above 100"),
+    (HEADER, "sorghum,60,15,1,-0.1,fit,x\n", "column 'uncertainty_pct': negative"),
+])
+def test_user_csv_errors(tmp_path, header, body, message):
+    p = _csv(tmp_path, body, header=header)
+    with pytest.raises(ExperimentDataError, match=message) as exc:
+        experiments.read_removal(p)
+    assert str(p) in str(exc.value)
+
+
+def test_empty_and_missing(tmp_path):
+    (tmp_path / "e.csv").write_text("")
+    with pytest.raises(EmptyFileError, match="e.csv"):
+        experiments.read_removal(tmp_path / "e.csv")
+    p = _csv(tmp_path, "")
+    with pytest.raises(EmptyFileError, match="header but no rows"):
+        experiments.read_removal(p)
+    with pytest.raises(MissingFileError, match="nothere"):
+        experiments.load(tmp_path / "nothere")
+
+
+def test_unknown_series(tmp_path):
+    exp = experiments.load(PAPER_DATA)
+    with pytest.raises(ExperimentDataError, match="no experiment series sorghum:90"):
+        exp.points("sorghum", 90)
+
+
+def test_parse_series():
+    assert experiments.parse_series("Millet:240") == ("millet", 240.0)
+    for bad in ("sorghum", "sorghum:x", ":60", "sorghum:-1"):
+        with pytest.raises(ValueError):
+            experiments.parse_series(bad)

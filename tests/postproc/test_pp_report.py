@@ -1,0 +1,130 @@
+"""The report, the plots and the command line, on the committed fixture run."""
+
+import importlib
+import re
+
+import numpy as np
+import pytest
+
+from conftest import PAPER_DATA, RUN_SMALL
+from tadd_post import cli, experiments, plots, report
+from tadd_post.commands import SUBCOMMANDS
+from tadd_post.runs import Run
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def _is_png(path):
+    data = path.read_bytes()
+    return data[:8] == PNG_MAGIC and len(data) > 10_000
+
+
+def test_report_has_every_section_and_plot(run_copy, capsys):
+    assert cli.main(["report", str(run_copy)]) == 0
+    out = run_copy / "report.md"
+    assert f"report written: {out}" in capsys.readouterr().out
+    text = out.read_text()
+    headings = re.findall(r"^## (.+)$", text, re.M)
+    assert headings == list(report.SECTIONS)
+    images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    run = Run(run_copy)
+    expected = {"plots/removal_vs_time.png", "plots/cup_curves.png"} | {
+        f"plots/snapshots_cup{run.info.cups_of(g)[0]}.png" for g in run.info.grain_types}
+    assert set(images) == expected
+    for img in images:
+        assert _is_png(run_copy / img), img
+    # tables carry the numbers of the analysis
+    assert "| grain | series (s) | window | exp. a |" in text
+    assert "Too few replicates" not in text
+    for t in (15, 30, 45, 60):
+        assert re.search(rf"^\| sorghum \| 60 \| {t} \| fit \|", text, re.M), t
+    assert re.search(r"^\| sorghum \| 240 \| 240 \| measured \| 8.5 \|", text, re.M)
+
+
+def test_report_single_cup_says_too_few(run_copy):
+    p = run_copy / "run_info.txt"
+    text = p.read_text()
+    for k in (2, 3, 5, 6):
+        g = "sorghum" if k < 4 else "millet"
+        text = text.replace(f"cup{k} {g}", f"cup{k} empty").replace(f"grains_cup{k} {3 if k < 4 else 4}",
+                                                                   f"grains_cup{k} 0")
+    p.write_text(text)
+    # empty cups remove nothing: zero their columns as the deck would
+    rem = run_copy / "removal.txt"
+    lines = rem.read_text().splitlines()
+    body = []
+    for line in lines[2:]:
+        v = line.split()
+        for k in (2, 3, 5, 6):
+            v[1 + k] = "0"
+        body.append(" ".join(v))
+    rem.write_text("\n".join(lines[:2] + body) + "\n")
+    fin = run_copy / "grains_final.txt"
+    flines = fin.read_text().splitlines()
+    keep = [l for l in flines[9:] if l.split()[1] in ("1", "4")]
+    flines[3] = str(len(keep))
+    fin.write_text("\n".join(flines[:9] + keep) + "\n")
+    path = report.write_report(run_copy, experiments.load(PAPER_DATA), cups=[1])
+    text = path.read_text()
+    assert "**Too few replicates:**" in text
+    assert "too few replicate cups for a t-test (n = 1" in text
+
+
+def test_report_fails_loudly_on_missing_file(run_copy, capsys):
+    (run_copy / "contacts.txt").unlink()
+    assert cli.main(["report", str(run_copy)]) == 1
+    err = capsys.readouterr().err
+    assert "contacts.txt" in err and "not found" in err
+    assert not (run_copy / "report.md").exists()
+
+
+def test_stage_snapshot_choice():
+    run = Run(RUN_SMALL)
+    snaps, stages = run.snapshots(), run.stages()
+    steps = np.array(sorted(snaps["step"].unique()))
+    chosen = plots.stage_snapshots(snaps, stages, run.info.geometry(), 1).set_index("stage")["step"]
+    assert chosen["generation"] == steps[steps < stages["consolidation"]].max()
+    assert chosen["consolidation"] == steps[steps < stages["spinup"]].max()
+    assert chosen["first_contact"] == steps[steps >= stages["spinup"]].min()
+    assert chosen["circulation"] == steps[steps <= stages["end"]].max()
+    assert stages["spinup"] < chosen["climbing"] < stages["end"]
+    assert chosen["climbing"] not in (chosen["first_contact"], chosen["circulation"])
+
+
+def test_plots_are_written(tmp_path):
+    run = Run(RUN_SMALL)
+    exp = experiments.load(PAPER_DATA)
+    p = plots.plot_removal_vs_time(run.removal(), exp, tmp_path / "a.png")
+    q = plots.plot_cup_curves(run.removal(), tmp_path / "b.png")
+    r = plots.plot_stage_snapshots(run.snapshots(), run.stages(), run.info.geometry(), 4,
+                                   tmp_path / "c.png", grain="millet")
+    assert all(_is_png(x) for x in (p, q, r))
+
+
+@pytest.mark.parametrize("name", list(SUBCOMMANDS))
+def test_every_subcommand_has_parser_and_main(name, capsys):
+    mod = importlib.import_module(f"tadd_post.commands.{name}")
+    parser = mod.get_parser()
+    assert parser.prog == f"tadd-post {name}"
+    with pytest.raises(SystemExit) as exc:
+        cli.main([name, "--help"])
+    assert exc.value.code == 0
+    assert "usage: tadd-post " + name in capsys.readouterr().out
+
+
+def test_cli_table_commands(tmp_path, capsys):
+    assert cli.main(["log", str(RUN_SMALL / "log.liggghts"), "--csv", str(tmp_path / "log.csv")]) == 0
+    assert (tmp_path / "log.csv").read_text().startswith("run,Step,Atoms")
+    assert cli.main(["removal", str(RUN_SMALL), "--times", "30", "60"]) == 0
+    assert cli.main(["fit", str(RUN_SMALL), "--window", "0", "60", "--by", "cup"]) == 0
+    assert cli.main(["compare", str(RUN_SMALL), "--csv", str(tmp_path / "cmp.csv")]) == 0
+    assert cli.main(["experiments"]) == 0
+    out = capsys.readouterr().out
+    assert "all valid" in out
+    assert cli.main(["plot", str(RUN_SMALL), "--output-dir", str(tmp_path / "p"),
+                     "--no-snapshots"]) == 0
+    assert _is_png(tmp_path / "p" / "removal_vs_time.png")
+    bad = tmp_path / "bad.csv"
+    bad.write_text("grain,when\nsorghum,15\n")
+    assert cli.main(["experiments", str(bad)]) == 1
+    assert "unknown column(s) 'when'" in capsys.readouterr().err

@@ -9,7 +9,7 @@ BUILD        := build
 VENV         := $(BUILD)/venv
 PY           := $(VENV)/bin/python
 LAUNCHER     := $(BUILD)/liggghts-abrasion
-DEB_PACKAGES := liggghts libliggghts-dev openmpi-bin libopenmpi-dev gmsh
+DEB_PACKAGES := liggghts libliggghts-dev openmpi-bin libopenmpi-dev gmsh python3-venv
 LIGGGHTS_INC := /usr/include/liggghts
 CXX          := mpicxx
 CXXFLAGS     ?= -O2 -g -std=c++11 -Wall -Wno-unused-parameter -Wno-unused-variable -Wno-sign-compare
@@ -66,6 +66,30 @@ include meshes/meshes.mk
 test: build meshes $(BUILD)/test_abrasion_law $(BUILD)/.venv
 	$(BUILD)/test_abrasion_law
 	$(PY) -m pytest -q tests
+
+# --- experiments ------------------------------------------------------------------------------
+# make run: the default main job, 3 cups of sorghum and 3 of millet, 1500 rpm, 60 s, then the report.
+# Options of decks/in.tadd go in RUN_VARS, e.g. make run RUN_VARS="-var retention 30".
+MPIRUN   ?= mpirun --allow-run-as-root
+RUN_NP   ?= 2
+RUN_DIR  ?= runs/tadd
+RUN_VARS ?=
+run: build meshes $(BUILD)/.venv
+	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(RUN_DIR) $(RUN_VARS)
+	$(VENV)/bin/tadd-post report $(RUN_DIR)
+	@echo "Report: $(RUN_DIR)/report.md"
+
+# make validate: the paper's validation runs, sorghum and millet at 60 s (covering 15, 30, 45 s)
+# and at 240 s, each compared with the experiment. Long: not part of make test.
+VALIDATE_DIR ?= runs/validate
+validate: build meshes $(BUILD)/.venv
+	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/60s -var retention 60 $(RUN_VARS)
+	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/60s
+	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/240s -var retention 240 $(RUN_VARS)
+	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/240s
+	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/60s
+	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/240s
+	@echo "Validation reports: $(VALIDATE_DIR)/60s/report.md $(VALIDATE_DIR)/240s/report.md"
 
 # --- drop-in check: our fix compiled inside the upstream LIGGGHTS source tree ---------------
 dropin: $(BUILD)/.debs

@@ -59,6 +59,17 @@ inline double tangential_speed(const double *vrel, const double *n)
   return sqrt(t0*t0 + t1*t1 + t2*t2);
 }
 
+// Normal force (along unit normal n, > 0 when pressing) and magnitude of the tangential force
+// of contact force f; true when the contact presses and is at the Coulomb limit (eq 18).
+inline bool sliding_contact(const double *f, const double *n, double mu, double *fn, double *ft)
+{
+  *fn = dot3(f, n);
+  if (*fn <= 0.0) return false;
+  const double t0 = f[0] - *fn*n[0], t1 = f[1] - *fn*n[1], t2 = f[2] - *fn*n[2];
+  *ft = sqrt(t0*t0 + t1*t1 + t2*t2);
+  return *ft >= mu * *fn * (1.0 - SLIDING_TOLERANCE);
+}
+
 } // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -428,11 +439,8 @@ void FixAbrasiveWear::abrade_on_walls(double **state, double dt_slip)
         const double dist = sqrt(dot3(&h[3], &h[3]));
         if (dist <= 0.0) continue;
         const double n[3] = {h[3] / dist, h[4] / dist, h[5] / dist};
-        const double fn = dot3(h, n);
-        if (fn <= 0.0) continue;
-        const double ft[3] = {h[0] - fn*n[0], h[1] - fn*n[1], h[2] - fn*n[2]};
-        const double ft_mag = sqrt(dot3(ft, ft));
-        if (ft_mag < mu * fn * (1.0 - SLIDING_TOLERANCE)) continue;   // sticking: no abrasion
+        double fn, ft_mag;
+        if (!sliding_contact(h, n, mu, &fn, &ft_mag)) continue;   // sticking: no abrasion
         // contact point at -dist n from the centre; slip = grain surface velocity - wall velocity
         const double *w = omega[i];
         const double vrel[3] = {
@@ -479,12 +487,8 @@ void FixAbrasiveWear::abrade_on_grains(double **state, double dt_slip)
       const double dist = sqrt(dot3(d, d));
       if (dist <= 0.0) continue;
       const double n[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
-      const double fn = dot3(f, n);
-      if (fn <= 0.0) continue;
-      const double ft[3] = {f[0] - fn*n[0], f[1] - fn*n[1], f[2] - fn*n[2]};
-      const double ft_mag = sqrt(dot3(ft, ft));
-      const double mu = friction_[type[i] * ntype1_ + type[j]];
-      if (ft_mag < mu * fn * (1.0 - SLIDING_TOLERANCE)) continue;
+      double fn, ft_mag;
+      if (!sliding_contact(f, n, friction_[type[i] * ntype1_ + type[j]], &fn, &ft_mag)) continue;
       // contact point splits the overlap evenly: distance ci from i, cj from j
       const double overlap = radius[i] + radius[j] - dist;
       const double ci = radius[i] - 0.5 * overlap, cj = radius[j] - 0.5 * overlap;

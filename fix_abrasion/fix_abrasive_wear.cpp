@@ -129,7 +129,7 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
     error->fix_error(FLERR, this, msg);
   }
 
-  bool archard_given = false;
+  bool per_step_given = false;
   while (iarg < narg) {
     const char *key = arg[iarg];
     if (strcmp(key, "model") == 0) {
@@ -146,13 +146,12 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
         if (h <= 0.0) parse_error("model archard: H must be > 0 (Pa), got", arg[iarg+3]);
         law_.model = Abrasion::MODEL_ARCHARD;
         law_.archard_k_over_h = k / h;
-        archard_given = true;
         iarg += 4;
       } else parse_error("model must be 'cap' or 'archard', got", arg[iarg+1]);
     } else if (strcmp(key, "per") == 0) {
       if (iarg + 1 >= narg) parse_error("missing value after", key);
       if (strcmp(arg[iarg+1], "distance") == 0) law_.per = Abrasion::PER_DISTANCE;
-      else if (strcmp(arg[iarg+1], "step") == 0) law_.per = Abrasion::PER_STEP;
+      else if (strcmp(arg[iarg+1], "step") == 0) { law_.per = Abrasion::PER_STEP; per_step_given = true; }
       else parse_error("per must be 'distance' or 'step', got", arg[iarg+1]);
       iarg += 2;
     } else if (strcmp(key, "curvature") == 0) {
@@ -210,7 +209,8 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
       parse_error("unknown keyword", key);
     }
   }
-  (void)archard_given;
+  if (per_step_given && law_.model == Abrasion::MODEL_ARCHARD)
+    parse_error("model archard removes K F_n s / H per slip distance; it has no per step form:", "step");
 
   // grain-grain contacts: ask the granular pair style to keep its contact forces
   if (pair_on_) {
@@ -226,7 +226,10 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
   size_vector = 7;
   global_freq = 1;
   extscalar = 0;
-  extvector = 0;
+  extvector = -1;           // masses and the contact count add up over grains; the rest do not
+  extlist = new int[7];
+  const int extensive[7] = {1, 0, 1, 1, 1, 0, 0};
+  for (int k = 0; k < 7; k++) extlist[k] = extensive[k];
   peratom_flag = 1;
   size_peratom_cols = 3;
   peratom_freq = 1;
@@ -243,6 +246,7 @@ FixAbrasiveWear::~FixAbrasiveWear()
   memory->destroy(dv_wall_);
   memory->destroy(dv_pair_);
   delete [] state_id_;
+  delete [] extlist;
 }
 
 /* ----------------------------------------------------------------------

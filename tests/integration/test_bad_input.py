@@ -38,6 +38,7 @@ CASES = [
     (GOOD + " model archard 0 1e8", "'0'"),
     (GOOD + " model archard 1e-3 -5", "-5"),
     (GOOD + " per", "per"),
+    (GOOD + " model archard 1e-3 1e8 per step", "step"),
     (GOOD + " per minute", "minute"),
     (GOOD + " curvature cups -0.025", "cups"),
     (GOOD + " curvature lid -0.025", "lid"),
@@ -79,7 +80,7 @@ def test_wall_without_stored_contacts_is_refused(run_deck):
 
 def test_good_line_runs(run_deck):
     # the base of all cases above is sound: only the fix line makes them fail
-    run = run_deck(BASE + GOOD + " model archard 1e-3 1e8 per step curvature disk -0.5 pair no "
+    run = run_deck(BASE + GOOD + " model archard 1e-3 1e8 per distance curvature disk -0.5 pair no "
                    "hull 0.1 endosperm 0.5 scale 2 min_radius 0.8 every 3\nrun 10\n")
     assert run.returncode == 0
 

@@ -47,7 +47,8 @@ struct HertzContact {
 inline HertzContact hertz_contact(double normal_force, double compliance_sum, double r_eff)
 {
   HertzContact c;
-  c.alpha = std::pow(0.375 * normal_force * compliance_sum / std::sqrt(r_eff), 2.0 / 3.0);
+  const double root = std::cbrt(0.375 * normal_force * compliance_sum / std::sqrt(r_eff));
+  c.alpha = root * root;              // x^(2/3); cbrt is several times cheaper than pow
   c.a = std::sqrt(r_eff * c.alpha);
   return c;
 }

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from conftest import QUICK
+from tadd_runner import QUICK
 
 CUP_CIRCLE, CUP_RADIUS, GAP, HEIGHT = 0.08, 0.025, 0.0005, 0.035
 RADIUS = {"sorghum": 0.00179, "millet": 0.00125}

@@ -1,7 +1,7 @@
 """Every malformed fix abrasive/wear line stops LIGGGHTS with an error naming the fix and the word."""
 import pytest
 
-from conftest import HEADER, MATERIALS
+from liggghts_runner import HEADER, MATERIALS
 
 def base(store="store_force_contact_stress yes"):
     return (HEADER + "region box block -0.05 0.05 -0.05 0.05 -0.01 0.02 units box\ncreate_box 2 box\n"

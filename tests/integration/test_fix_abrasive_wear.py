@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from conftest import HEADER, MATERIALS, POISSON, SORGHUM_DENSITY as RHO, SORGHUM_RADIUS as R
+from liggghts_runner import HEADER, MATERIALS, POISSON, SORGHUM_DENSITY as RHO, SORGHUM_RADIUS as R
 
 G = 1e9            # modulus of rigidity in the wear law (Pa)
 OMEGA = 157.0      # disk speed, rad/s (1500 rpm)

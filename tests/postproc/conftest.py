@@ -1,16 +1,10 @@
 """Shared fixtures of the tadd_post tests. Paths are built from this file's location."""
 
 import shutil
-from pathlib import Path
 
 import pytest
 
-HERE = Path(__file__).resolve().parent
-FIXTURES = HERE / "fixtures"
-RUN_SMALL = FIXTURES / "run_small"
-FORMATS = FIXTURES / "formats"
-REPO = HERE.parents[1]
-PAPER_DATA = REPO / "data" / "experiments"
+from pp_paths import FIXTURES, FORMATS, HERE, PAPER_DATA, REPO, RUN_SMALL  # noqa: F401
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ from typing import Callable, Dict, Sequence
 
 import numpy as np
 
-from conftest import FIXTURES, RUN_SMALL  # noqa: F401
+from pp_paths import FIXTURES, RUN_SMALL  # noqa: F401
 
 
 def write_ave_time(path: Path, fix_id: str, columns: Sequence[str], rows) -> Path:

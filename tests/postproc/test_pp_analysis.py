@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from conftest import PAPER_DATA, RUN_SMALL
+from pp_paths import PAPER_DATA, RUN_SMALL
 from tadd_post import analysis, experiments
 from tadd_post.errors import AnalysisError
 from tadd_post.runs import Run

@@ -8,7 +8,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import PAPER_DATA
+from pp_paths import PAPER_DATA
 from pp_helpers import write_synthetic_run
 from tadd_post import calibrate as cal
 from tadd_post import cli, experiments

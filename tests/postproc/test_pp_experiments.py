@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import PAPER_DATA
+from pp_paths import PAPER_DATA
 from tadd_post import experiments
 from tadd_post.errors import EmptyFileError, ExperimentDataError, MissingFileError
 

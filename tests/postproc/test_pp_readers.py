@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import FIXTURES, FORMATS, RUN_SMALL
+from pp_paths import FIXTURES, FORMATS, RUN_SMALL
 from tadd_post import readers
 from tadd_post.errors import (EmptyFileError, FileFormatError, ForeignFileError,
                               MissingFileError, TruncatedFileError)

@@ -6,7 +6,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import PAPER_DATA, RUN_SMALL
+from pp_paths import PAPER_DATA, RUN_SMALL
 from tadd_post import cli, experiments, plots, report
 from tadd_post.commands import SUBCOMMANDS
 from tadd_post.runs import Run

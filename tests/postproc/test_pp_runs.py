@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import RUN_SMALL
+from pp_paths import RUN_SMALL
 from tadd_post import readers
 from tadd_post.errors import FileFormatError, MissingFileError, RunFolderError
 from tadd_post.runs import CupGeometry, Run, read_run_info, read_stages

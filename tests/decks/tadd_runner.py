@@ -1,0 +1,64 @@
+"""Run decks/in.tadd through build/liggghts-abrasion with -var options."""
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+LAUNCHER = ROOT / "build" / "liggghts-abrasion"
+
+# short runs: few grains, a short consolidation, a few ms of dehulling
+QUICK = {"grains": 15, "min_consolidation": 0.05, "max_consolidation": 0.1,
+         "retention": 0.005, "output_every": 0.001, "dump_every": 0.0025}
+
+
+class DeckRun:
+    def __init__(self, proc, out):
+        self.returncode = proc.returncode
+        self.output = proc.stdout + proc.stderr
+        self.out = out
+
+    def file(self, name):
+        return (self.out / name).read_text(errors="replace")
+
+    def table(self, name):
+        """A fix ave/time table as (columns, rows of floats)."""
+        lines = self.file(name).splitlines()
+        header = [l for l in lines if l.startswith("#")][-1][1:].split()
+        rows = [list(map(float, l.split())) for l in lines if l.strip() and not l.startswith("#")]
+        return header, rows
+
+    def grains(self, name):
+        lines = self.file(name).splitlines()
+        k = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+        cols = lines[k].split()[2:]
+        return [dict(zip(cols, map(float, l.split()))) for l in lines[k + 1:] if l.strip()]
+
+
+def run_tadd(out, np=1, expect_ok=True, timeout=900, **variables):
+    args = []
+    for key, value in variables.items():
+        args += ["-var", key, str(value)]
+    cmd = [str(LAUNCHER), "-in", "decks/in.tadd", "-log", "none", "-echo", "none",
+           "-var", "out", str(out)] + args
+    if np > 1:
+        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(np)] + cmd
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, errors="replace",
+                          timeout=timeout, env=dict(os.environ))
+    run = DeckRun(proc, Path(out))
+    if expect_ok:
+        assert run.returncode == 0, f"decks/in.tadd failed:\n{run.output[-3000:]}"
+    return run
+
+
+@pytest.fixture(scope="module")
+def tadd(tmp_path_factory):
+    """run(name, np=1, **vars) -> DeckRun, each in its own output folder."""
+    assert LAUNCHER.exists(), f"{LAUNCHER} missing: run 'make build' first"
+    base = tmp_path_factory.mktemp("tadd")
+
+    def run(name, np=1, expect_ok=True, **variables):
+        return run_tadd(base / name, np=np, expect_ok=expect_ok, **variables)
+
+    return run

@@ -113,6 +113,7 @@ def test_still_disk_removes_nothing(blank):
     ({"dt": 1e-3}, "dt"),
     ({"blank": 2}, "blank"),
     ({"wear_scale": -1}, "wear_scale"),
+    ({"mesh_dir": "/nonexistent"}, "mesh_dir"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

@@ -42,6 +42,17 @@ def test_every_option_runs(tadd, np):
     assert "Grains lost from cups: 0" in run.file("log.liggghts")
 
 
+def test_without_abrasion_and_without_grain_pairs(tadd):
+    bare = tadd("bare", abrasion=0, **QUICK)
+    assert "without abrasion" in bare.file("log.liggghts")
+    assert not (bare.out / "removal.txt").exists()
+    walls_only = tadd("walls_only", wear_pair="no", **QUICK)
+    header, rows = walls_only.table("removal.txt")
+    assert rows[-1][header.index("v_pct_sorghum")] > 0
+    log = walls_only.file("log.liggghts")
+    assert "wear[5]" in log
+
+
 def test_sample_mass_sets_grains_per_cup(tadd):
     run = tadd("mass", sample_mass=0.5, **{k: v for k, v in QUICK.items() if k != "grains"})
     info = dict(line.split(None, 1) for line in run.file("run_info.txt").splitlines() if line and not line.startswith("#"))
@@ -114,6 +125,8 @@ def test_still_disk_removes_nothing(blank):
     ({"blank": 2}, "blank"),
     ({"wear_scale": -1}, "wear_scale"),
     ({"mesh_dir": "/nonexistent"}, "mesh_dir"),
+    ({"wear_pair": "maybe"}, "wear_pair"),
+    ({"abrasion": 2}, "abrasion"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

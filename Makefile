@@ -16,7 +16,7 @@ CXXFLAGS     ?= -O2 -g -std=c++11 -Wall -Wno-unused-parameter -Wno-unused-variab
 FIX_SOURCES  := fix_abrasion/fix_abrasive_wear.cpp fix_abrasion/require.cpp fix_abrasion/liggghts_abrasion.cpp
 FIX_HEADERS  := fix_abrasion/fix_abrasive_wear.h fix_abrasion/abrasion_law.h fix_abrasion/require.h
 
-.PHONY: all deps debs venv build meshes test test-unit test-integration run validate dropin clean
+.PHONY: all deps debs venv build meshes test run validate bench dropin clean
 
 all: build meshes
 
@@ -90,6 +90,11 @@ validate: build meshes $(BUILD)/.venv
 	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/60s
 	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/240s
 	@echo "Validation reports: $(VALIDATE_DIR)/60s/report.md $(VALIDATE_DIR)/240s/report.md"
+
+# make bench: benchmarks (not tests), written to bench/RESULTS.md; BENCH_ARGS for bench.py options
+BENCH_ARGS ?=
+bench: build meshes $(BUILD)/.venv
+	$(PY) bench/bench.py $(BENCH_ARGS)
 
 # --- drop-in check: our fix compiled inside the upstream LIGGGHTS source tree ---------------
 dropin: $(BUILD)/.debs

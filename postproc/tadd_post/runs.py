@@ -29,7 +29,8 @@ from . import readers
 from .errors import FileFormatError, MissingFileError, RunFolderError, TaddPostError
 
 EMPTY = "empty"
-KNOWN_GRAINS = ("sorghum", "millet")
+KNOWN_GRAINS = ("sorghum", "millet")   # the deck's presets; it writes v_pct_<grain> for these
+GRAIN_NAME = re.compile(r"^[a-z][a-z0-9_]*$")   # a user's own preset decks/grains/<name>.in
 STAGES = ("generation", "consolidation", "spinup", "dehulling", "end")
 FINAL_COLUMNS = ("id", "type", "x", "y", "z", "radius", "mass", "f_wear[1]", "f_wear[2]",
                  "f_wear[3]")
@@ -149,9 +150,9 @@ def read_run_info(path) -> RunInfo:
     grains: Dict[int, int] = {}
     for k in cup_keys:
         g = kv[f"cup{k}"].strip().lower()
-        if g != EMPTY and g not in KNOWN_GRAINS:
-            raise FileFormatError(path, f"cup{k} holds {kv[f'cup{k}']!r}; expected one of "
-                                        f"{', '.join(KNOWN_GRAINS + (EMPTY,))}")
+        if g != EMPTY and not GRAIN_NAME.match(g):
+            raise FileFormatError(path, f"cup{k} holds {kv[f'cup{k}']!r}; expected a grain "
+                                        f"preset name (e.g. {', '.join(KNOWN_GRAINS)}) or {EMPTY}")
         cups[k] = g
         key = f"grains_cup{k}"
         if key not in kv:
@@ -228,7 +229,7 @@ class Run:
             path = self.path("removal.txt")
             df = readers.read_ave_time(path)
             needed = ["v_t_dehull"] + [f"v_pct_cup{k}" for k in sorted(self.info.cups)]
-            needed += [f"v_pct_{g}" for g in self.info.grain_types]
+            needed += [f"v_pct_{g}" for g in self.info.grain_types if g in KNOWN_GRAINS]
             missing = [c for c in needed if c not in df.columns]
             if missing:
                 raise FileFormatError(path, f"missing column(s) {', '.join(missing)} (run_info "
@@ -267,12 +268,21 @@ class Run:
         return self._cache["removal"]
 
     def removal_pooled(self) -> pd.DataFrame:
-        """% removed over all cups of a grain (``v_pct_<grain>``): ``step t_s grain pct_removed``."""
+        """% removed over all cups of a grain (``v_pct_<grain>``): ``step t_s grain pct_removed``.
+        A grain of the user's own (no such column) is the mean of its cups, which is the pooled
+        value since its cups hold the same number of the same grains."""
         df = self.removal_table()
         df = df[df["v_t_dehull"] >= 0]
-        frames = [pd.DataFrame({"step": df["TimeStep"].to_numpy(), "t_s": df["v_t_dehull"].to_numpy(),
-                                "grain": g, "pct_removed": df[f"v_pct_{g}"].to_numpy()})
-                  for g in self.info.grain_types]
+        frames = []
+        for g in self.info.grain_types:
+            if f"v_pct_{g}" in df.columns:
+                pct = df[f"v_pct_{g}"].to_numpy()
+            else:
+                cups = [f"v_pct_cup{k}" for k, name in self.info.cups.items() if name == g]
+                pct = df[cups].mean(axis=1).to_numpy()
+            frames.append(pd.DataFrame({"step": df["TimeStep"].to_numpy(),
+                                        "t_s": df["v_t_dehull"].to_numpy(),
+                                        "grain": g, "pct_removed": pct}))
         return pd.concat(frames, ignore_index=True)
 
     @property

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from tadd_runner import QUICK
+from tadd_runner import QUICK, ROOT
 
 CUP_CIRCLE, CUP_RADIUS, GAP, HEIGHT = 0.08, 0.025, 0.0005, 0.035
 RADIUS = {"sorghum": 0.00179, "millet": 0.00125}
@@ -51,6 +51,21 @@ def test_without_abrasion_and_without_grain_pairs(tadd):
     assert rows[-1][header.index("v_pct_sorghum")] > 0
     log = walls_only.file("log.liggghts")
     assert "wear[5]" in log
+
+
+def test_a_grain_of_ones_own(tadd, tmp_path):
+    import shutil
+    decks = tmp_path / "decks"
+    shutil.copytree(ROOT / "decks", decks)
+    preset = (decks / "grains" / "sorghum.in").read_text()
+    preset = preset.replace("string sorghum", "string teff").replace("equal 0.00179", "equal 0.0008")
+    (decks / "grains" / "teff.in").write_text(preset)
+    run = tadd("teff", deck_dir=decks, cup1="teff", cup2="empty", cup3="empty", **QUICK)
+    grains = run.grains("grains_final.txt")
+    teff = [g for g in grains if int(g["type"]) == 1]
+    assert len(teff) == 15 and all(abs(g["radius"] - 0.0008) < 1e-6 for g in teff)
+    header, rows = run.table("removal.txt")
+    assert rows[-1][header.index("v_pct_cup1")] > 0
 
 
 def test_sample_mass_sets_grains_per_cup(tadd):

@@ -20,8 +20,21 @@ def test_run_info():
     assert info.extra["wear_law"] == kv["wear_law"]  # values keep their blanks
 
 
+def test_a_grain_of_ones_own_is_pooled_over_its_cups(run_copy):
+    # cups 1-3 hold a user's preset 'dionje2' instead of sorghum: no v_pct_dionje2 column
+    p = run_copy / "run_info.txt"
+    p.write_text(p.read_text().replace(" sorghum", " dionje2"))
+    run = Run(run_copy)
+    assert run.info.grain_types == ["dionje2", "millet"]
+    per_cup = run.removal()
+    pooled = run.removal_pooled()
+    mine = pooled[pooled["grain"] == "dionje2"].set_index("step")["pct_removed"]
+    cups = per_cup[per_cup["grain"] == "dionje2"].groupby("step")["pct_removed"].mean()
+    assert len(mine) > 2 and (mine - cups).abs().max() < 1e-12
+
+
 @pytest.mark.parametrize("change,message", [
-    (("cup2 sorghum", "cup2 maize"), "cup2 holds 'maize'"),
+    (("cup2 sorghum", "cup2 maize-2"), "cup2 holds 'maize-2'"),
     (("cup3 sorghum", "cup3 empty"), "cup3 is empty but grains_cup3 is 3"),
     (("grains_cup1 3", "grains_cup1 three"), "grains_cup1 should be an integer"),
     (("dt 1e-05", "dt -1"), "dt should be a positive number"),

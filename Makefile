@@ -16,7 +16,7 @@ CXXFLAGS     ?= -O2 -g -std=c++11 -Wall -Wno-unused-parameter -Wno-unused-variab
 FIX_SOURCES  := fix_abrasion/fix_abrasive_wear.cpp fix_abrasion/require.cpp fix_abrasion/liggghts_abrasion.cpp
 FIX_HEADERS  := fix_abrasion/fix_abrasive_wear.h fix_abrasion/abrasion_law.h fix_abrasion/require.h
 
-.PHONY: all deps debs venv build meshes test run validate bench dropin clean
+.PHONY: all deps debs venv build meshes test run validate sweep bench dropin clean
 
 all: build meshes
 
@@ -90,6 +90,16 @@ validate: build meshes $(BUILD)/.venv
 	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/60s
 	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/240s
 	@echo "Validation reports: $(VALIDATE_DIR)/60s/report.md $(VALIDATE_DIR)/240s/report.md"
+
+# make sweep: the default study of sweeps/default.toml (modulus of rigidity, disk speed, disk
+# friction; sorghum and millet; 2 s retention, coarse grid), then its report. Resumes if interrupted.
+SWEEP_FILE ?= sweeps/default.toml
+SWEEP_DIR  ?= runs/sweeps/default
+SWEEP_ARGS ?=
+sweep: build meshes $(BUILD)/.venv
+	$(VENV)/bin/tadd-post sweep run $(SWEEP_FILE) --out $(SWEEP_DIR) $(SWEEP_ARGS)
+	$(VENV)/bin/tadd-post sweep report $(SWEEP_DIR)
+	@echo "Report: $(SWEEP_DIR)/sweep_report.md"
 
 # make bench: benchmarks (not tests), written to bench/RESULTS.md; BENCH_ARGS for bench.py options
 BENCH_ARGS ?=

@@ -3,6 +3,7 @@
 The LIGGGHTS runs are tiny (10 grains in 2 cups, a few ms of dehulling: ~2-4 s each)."""
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -104,7 +105,11 @@ def test_sweep_file_ranges_units_and_cases(tmp_path):
     assert s.vary == {"shear_modulus_mpa": [500, 1000, 1500, 2000],
                       "disk_friction": [0.4, 0.65, 0.9]}
     assert s.seeds == [1, 2] and s.cups == [1, 3]
-    assert len(s.cases) == 2 * (4 + 3) and len(s.tasks()) == 28
+    assert len(s.cases) == 2 * (4 + 3)
+    # sorghum at mu 0.65 is its G = 1000 MPa case (both are Table 1 values): run once
+    assert [(c.name, c.same_as) for c in s.cases if c.same_as] == [
+        ("sorghum_disk_friction_0.65", "sorghum_shear_modulus_mpa_1000")]
+    assert len(s.tasks()) == 2 * (2 * 7 - 1)
     c = s.cases[0]
     assert c.name == "sorghum_shear_modulus_mpa_500"
     assert c.vars["shear_modulus"] == "500000000"          # MPa in the file, Pa for the deck
@@ -122,6 +127,27 @@ def test_sweep_file_ranges_units_and_cases(tmp_path):
     assert sw.mpirun_prefix(s, 1, "srun -n {np}") == ["srun", "-n", "2"]
 
 
+def test_a_case_that_is_the_same_run_as_another_is_run_once(tmp_path):
+    # sorghum's Table 1 values: mu = 0.65, G = 1000 MPa; the deck's default speed: 1500 rpm
+    path = write_sweep(tmp_path, """
+        grain = "sorghum"
+        retention = 0.01
+        [vary]
+        rpm = [1000, 1500]
+        disk_friction = [0.65, 0.9]
+        shear_modulus_mpa = [1000, 2000]
+        """)
+    s = sw.load_sweep(path)
+    assert {c.name: c.same_as for c in s.cases} == {
+        "sorghum_rpm_1000": None, "sorghum_rpm_1500": None,
+        "sorghum_disk_friction_0.65": "sorghum_rpm_1500", "sorghum_disk_friction_0.9": None,
+        "sorghum_shear_modulus_mpa_1000": "sorghum_rpm_1500",
+        "sorghum_shear_modulus_mpa_2000": None}
+    assert [c.name for c, _ in s.tasks()] == ["sorghum_rpm_1000", "sorghum_rpm_1500",
+                                              "sorghum_disk_friction_0.9",
+                                              "sorghum_shear_modulus_mpa_2000"]
+
+
 # --------------------------------------------------------------------------------------------
 # a two-case sweep of very short runs, end to end
 # --------------------------------------------------------------------------------------------
@@ -130,15 +156,21 @@ def test_sweep_file_ranges_units_and_cases(tmp_path):
 def two_case(tmp_path_factory):
     assert LAUNCHER.exists(), f"{LAUNCHER} missing: run 'make build' first"
     tmp = tmp_path_factory.mktemp("sweep2")
-    path = write_sweep(tmp, """
+    shutil.copytree(DECK.parent, tmp / "decks")         # a deck of our own, to edit below
+    path = tmp / "two.toml"
+    path.write_text(textwrap.dedent(f"""
         name = "two"
+        deck = "decks/in.tadd"
+        launcher = "{LAUNCHER}"
+        mesh_dir = "{ROOT / 'build' / 'meshes'}"
         grain = "sorghum"
         cups = 2
         retention = 0.01
         jobs = 2
         [vary]
-        rpm = [1000, 2000]
-        """)
+        rpm = [1000, 1500]
+        disk_friction = [0.65]   # sorghum's Table 1 value at 1500 rpm: the same run as rpm 1500
+        """) + TINY_FIXED)
     out = tmp / "out"
     p = tadd_post_sweep("run", path, "--out", out)
     log, _ = p.communicate(timeout=120)
@@ -148,9 +180,11 @@ def two_case(tmp_path_factory):
 
 def test_two_case_sweep_runs_each_case_in_its_own_folder(two_case):
     path, out, log = two_case
-    assert "2 runs; 0 done already, 2 to run, 2 at a time" in log
+    assert ("3 cases (1 the same run as another) x 1 replicate(s) = 2 runs; 0 done already, "
+            "2 to run, 2 at a time") in log
     assert "[2/2 done]" in log and "all 2 runs done" in log
-    for rpm in (1000, 2000):
+    assert not (out / "case_sorghum_disk_friction_0.65").exists()
+    for rpm in (1000, 1500):
         rep = out / f"case_sorghum_rpm_{rpm}" / "rep_1"
         marker = json.loads((rep / "done.json").read_text())
         assert marker["exit_status"] == 0 and marker["vars"]["rpm"] == str(rpm)
@@ -161,7 +195,12 @@ def test_two_case_sweep_runs_each_case_in_its_own_folder(two_case):
         assert float(info["rpm"]) == rpm and info["cup2"] == "sorghum" and info["cup3"] == "empty"
         assert "LIGGGHTS (Version" in (rep / "screen.txt").read_text()
     plan = json.loads((out / "sweep.json").read_text())
-    assert [c["name"] for c in plan["cases"]] == ["sorghum_rpm_1000", "sorghum_rpm_2000"]
+    assert [(c["name"], c["same_as"]) for c in plan["cases"]] == [
+        ("sorghum_rpm_1000", None), ("sorghum_rpm_1500", None),
+        ("sorghum_disk_friction_0.65", "sorghum_rpm_1500")]
+    # every run used the sweep's own copy of the deck
+    assert marker["command"][marker["command"].index("-in") + 1] == str(out / "deck" / "in.tadd")
+    assert marker["deck_sha256"] == plan["deck_sha256"] == sw.deck_hash(out / "deck")
 
 
 def test_finished_sweep_is_not_run_again(two_case):
@@ -176,6 +215,19 @@ def test_finished_sweep_is_not_run_again(two_case):
     changed = path.with_name("changed.toml")
     changed.write_text(path.read_text().replace("grains = 10", "grains = 11"))
     assert sweep_cmd.main(["run", str(changed), "--out", str(out)]) == 1
+    # an edited deck: the sweep keeps its copy, says so, and runs nothing
+    deck = path.parent / "decks" / "in.tadd"
+    deck.write_text(deck.read_text() + "\n# edited after the sweep started\n")
+    p = tadd_post_sweep("run", path, "--out", out)
+    log, _ = p.communicate(timeout=60)
+    assert p.returncode == 0 and "has changed since this sweep started" in log, log
+    assert "2 done already, 0 to run" in log
+    assert {m: m.read_text() for m in out.glob("case_*/rep_*/done.json")} == markers
+    # --update-deck takes the edited deck and runs the cases again
+    p = tadd_post_sweep("run", path, "--out", out, "--update-deck")
+    log, _ = p.communicate(timeout=60)
+    assert p.returncode == 0 and "0 done already, 2 to run" in log, log
+    assert "edited after the sweep started" in (out / "deck" / "in.tadd").read_text()
 
 
 def test_report_of_two_case_sweep(two_case, capsys):
@@ -183,9 +235,11 @@ def test_report_of_two_case_sweep(two_case, capsys):
     assert sweep_cmd.main(["report", str(out)]) == 0
     assert (out / "sweep_report.md").exists()
     table = pd.read_csv(out / "sweep_table.csv")
-    assert list(table["value"]) == [1000, 2000] and list(table["replicate"]) == [1, 1]
+    assert list(table["value"]) == [1000, 1500, 0.65] and list(table["replicate"]) == [1, 1, 1]
+    assert list(table["run"]) == ["case_sorghum_rpm_1000", "case_sorghum_rpm_1500",
+                                  "case_sorghum_rpm_1500"]
     for row in table.itertuples():
-        rep = out / f"case_{row.case}" / "rep_1"
+        rep = out / row.run / "rep_1"
         rem = readers.read_ave_time(rep / "removal.txt")
         t, y = rem["v_t_dehull"].to_numpy(), rem["v_pct_sorghum"].to_numpy()
         slope = np.sum((t - t.mean()) * (y - y.mean())) / np.sum((t - t.mean()) ** 2)
@@ -199,14 +253,17 @@ def test_report_of_two_case_sweep(two_case, capsys):
         assert row.mean_shear_stress_pa == pytest.approx(d["wear[6]"].mean()) and row.mean_shear_stress_pa > 0
         assert row.rate_pct_per_s > 0
     fits = pd.read_csv(out / "sweep_fits.csv")
-    assert len(fits) == 1 and fits.loc[0, "n"] == 2
+    assert list(fits["parameter"]) == ["rpm", "disk_friction"] and list(fits["n"]) == [2, 1]
     assert "degree 1 instead of a cubic" in fits.loc[0, "note"]
     assert fits.loc[0, "paper_c3"] == 7e-9 and fits.loc[0, "paper_c0"] == 1.22
-    assert (out / "plots" / "sweep_rpm.png").read_bytes()[:4] == b"\x89PNG"
+    assert "needs two or more distinct values" in fits.loc[1, "note"]
+    for prm in ("rpm", "disk_friction"):
+        assert (out / "plots" / f"sweep_{prm}.png").read_bytes()[:4] == b"\x89PNG"
     text = (out / "sweep_report.md").read_text()
     assert "## Fits in the paper's forms" in text and "rises, levels off above ~1500 rpm" in text
     assert sweep_cmd.main(["status", str(out)]) == 0
-    assert "2 done" in capsys.readouterr().out
+    status = capsys.readouterr().out
+    assert "2 done" in status and "same run as case_sorghum_rpm_1500" in status
 
 
 # --------------------------------------------------------------------------------------------
@@ -236,11 +293,11 @@ def test_resume_after_a_killed_case(tmp_path):
         cups = 2
         jobs = 1
         [vary]
-        retention = [0.01, 0.3]
+        retention = [0.01, 0.5]
         """)
     out = tmp_path / "out"
     first = out / "case_millet_retention_0.01" / "rep_1"
-    second = out / "case_millet_retention_0.3" / "rep_1"
+    second = out / "case_millet_retention_0.5" / "rep_1"
     p = tadd_post_sweep("run", path, "--out", out)
     try:
         _wait_for(lambda: (first / "done.json").exists(), 60, "case 1 to finish")
@@ -253,7 +310,7 @@ def test_resume_after_a_killed_case(tmp_path):
         if p.poll() is None:
             p.kill()
     assert p.returncode == 128 + signal.SIGTERM, log
-    assert "interrupted by SIGTERM: stopping 1 run(s) (case_millet_retention_0.3/rep_1)" in log
+    assert "interrupted by SIGTERM: stopping 1 run(s) (case_millet_retention_0.5/rep_1)" in log
     assert not (second / "done.json").exists() and not (second / "running.json").exists()
     assert not _alive(pid) and not _processes_using(second)
     assert "1 done" in sweep_cmd_status(out) and "1 incomplete" in sweep_cmd_status(out)
@@ -268,7 +325,7 @@ def test_resume_after_a_killed_case(tmp_path):
     assert not (second / "stale_file.txt").exists()
     assert (second / "screen.txt").read_text().count("LIGGGHTS (Version") == 1
     rem = readers.read_ave_time(second / "removal.txt")
-    assert rem.attrs["dropped_duplicate_steps"] == [] and rem["v_t_dehull"].iloc[-1] == pytest.approx(0.3)
+    assert rem.attrs["dropped_duplicate_steps"] == [] and rem["v_t_dehull"].iloc[-1] == pytest.approx(0.5)
 
 
 def _processes_using(folder):

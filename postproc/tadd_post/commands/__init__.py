@@ -10,4 +10,5 @@ SUBCOMMANDS = {
     "plot": "the PNG plots alone",
     "experiments": "validate and print experiment data (the paper's or your own CSV)",
     "log": "thermo output of every run of a LIGGGHTS log as one table",
+    "sweep": "parameter sweeps (figures 4-6): run a sweep file, resume it, report rates and fits",
 }

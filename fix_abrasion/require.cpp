@@ -1,6 +1,7 @@
 /* require: refuse bad deck input with a message naming it (see require.h) */
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <string>
 #include <vector>
@@ -13,6 +14,26 @@
 using namespace LAMMPS_NS;
 
 Require::Require(LAMMPS *lmp) : Pointers(lmp) {}
+
+/* The first word of a Boolean expression that is not a number, or "" if all are: a -var
+   given a word where a number belongs would otherwise stop LIGGGHTS with "Invalid Boolean
+   syntax", which names neither the variable nor the value. */
+static std::string first_non_number(const std::string &condition)
+{
+  const char *ops = "<>=!&|() \t";
+  size_t k = 0;
+  while (k < condition.size()) {
+    if (strchr(ops, condition[k])) { k++; continue; }
+    size_t end = k;
+    while (end < condition.size() && !strchr(ops, condition[end])) end++;
+    const std::string word = condition.substr(k, end - k);
+    char *stop = NULL;
+    strtod(word.c_str(), &stop);
+    if (stop == word.c_str() || *stop != '\0') return word;
+    k = end;
+  }
+  return "";
+}
 
 /* the deck's $ variables are not substituted inside quotes: do it here, as 'if' and 'print' do */
 static std::string substituted(Input *input, const char *text)
@@ -45,6 +66,8 @@ void Require::command(int narg, char **arg)
   } else {
     if (narg != 2) error->all(FLERR, "Illegal require command: expected require \"CONDITION\" \"MESSAGE\"");
     std::string condition = substituted(input, arg[0]);
+    const std::string word = first_non_number(condition);
+    if (!word.empty()) error->all(FLERR, (message + " (" + word + " is not a number)").c_str());
     std::vector<char> buf(condition.begin(), condition.end());
     buf.push_back('\0');
     ok = input->variable->evaluate_boolean(&buf[0]) != 0.0;

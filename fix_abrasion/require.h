@@ -7,7 +7,9 @@
      require file PATH "MESSAGE"          error MESSAGE unless PATH can be read
      require one_of VALUE A B C ... "MESSAGE"   error MESSAGE unless VALUE is one of A B C ...
 
-   BOOLEAN uses the syntax of the 'if' command. MESSAGE should name the variable.
+   BOOLEAN uses the syntax of the 'if' command; a word in it that is not a number (a -var
+   given a word where a number belongs) fails the requirement too. MESSAGE should name the
+   variable.
 ------------------------------------------------------------------------- */
 
 #ifdef COMMAND_CLASS

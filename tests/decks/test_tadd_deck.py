@@ -129,6 +129,8 @@ def test_still_disk_removes_nothing(blank):
     ({"cup5": "Sorghum"}, "cup5"),
     ({"rpm": 0}, "rpm"),
     ({"rpm": -1500}, "rpm"),
+    ({"rpm": "fast"}, "rpm"),
+    ({"retention": "1min"}, "retention"),
     ({"retention": 0}, "retention"),
     ({"retention": -60}, "retention"),
     ({"grains": 5000}, "grains"),

@@ -81,15 +81,20 @@ run: build meshes $(BUILD)/.venv
 
 # make validate: the paper's validation runs, sorghum and millet at 60 s (covering 15, 30, 45 s)
 # and at 240 s, each compared with the experiment. Long: not part of make test.
-VALIDATE_DIR ?= runs/validate
+# (VALIDATE_SHORT and VALIDATE_LONG shorten them for a quick check of the machinery.)
+VALIDATE_DIR   ?= runs/validate
+VALIDATE_SHORT ?= 60
+VALIDATE_LONG  ?= 240
 validate: build meshes $(BUILD)/.venv
-	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/60s -var retention 60 $(RUN_VARS)
-	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/60s
-	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/240s -var retention 240 $(RUN_VARS)
-	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/240s
-	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/60s
-	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/240s
-	@echo "Validation reports: $(VALIDATE_DIR)/60s/report.md $(VALIDATE_DIR)/240s/report.md"
+	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/short -var retention $(VALIDATE_SHORT) $(RUN_VARS)
+	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/long -var retention $(VALIDATE_LONG) $(RUN_VARS)
+	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/short
+	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/long
+	@echo "=== $(VALIDATE_SHORT) s run against the experiment ==="
+	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/short
+	@echo "=== $(VALIDATE_LONG) s run against the experiment ==="
+	$(VENV)/bin/tadd-post compare $(VALIDATE_DIR)/long
+	@echo "Validation reports: $(VALIDATE_DIR)/short/report.md $(VALIDATE_DIR)/long/report.md"
 
 # make sweep: the default study of sweeps/default.toml (modulus of rigidity, disk speed, disk
 # friction; sorghum and millet; 2 s retention, coarse grid), then its report. Resumes if interrupted.

@@ -37,7 +37,7 @@ $(BUILD)/.debs:
 	@touch $@
 
 venv: $(BUILD)/.venv
-$(BUILD)/.venv: postproc/pyproject.toml
+$(BUILD)/.venv: postproc/pyproject.toml | $(BUILD)/.debs
 	@mkdir -p $(BUILD)
 	@[ -x $(PY) ] || python3 -m venv $(VENV)
 	$(VENV)/bin/pip install -q --upgrade pip

@@ -216,7 +216,10 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
   if (pair_on_) {
     PairGran *pg = dynamic_cast<PairGran *>(force->pair_match("gran", 0));
     if (!pg) error->fix_error(FLERR, this, "pair yes needs a granular pair style (pair_style gran ...) defined before this fix; or use 'pair no'");
-    pg->do_store_contact_forces();
+    // storing every contact force costs the pair style more than this fix's loop: with
+    // 'every N' it stores them only on the steps this fix reads them (unless already asked)
+    if (pg->storeContactForces()) pg->do_store_contact_forces();
+    else pg->do_store_contact_forces_every(every_);
   }
 
   rad_mass_vary_flag = 1;   // ghosts must see the shrinking radius and mass

@@ -160,6 +160,16 @@ def test_mass_balance_many_grains(run_deck):
     assert final["wear[2]"] == pytest.approx(100 * final["wear[1]"] / initial, rel=1e-9)
 
 
+def test_every_n_reads_grain_contacts_on_its_steps(run_deck):
+    # with every 5 the pair style stores its contact forces only every 5th step: the grain-grain
+    # share must still be there and of the same size as with every step
+    one = run_deck(falling_grains(3000, wear_args="scale 5000")).thermo()[-1]
+    five = run_deck(falling_grains(3000, wear_args="scale 5000 every 5")).thermo()[-1]
+    assert five["wear[4]"] > 0
+    assert five["wear[4]"] == pytest.approx(one["wear[4]"], rel=0.5)
+    assert five["wear[1]"] == pytest.approx(one["wear[1]"], rel=0.5)
+
+
 def test_hull_then_endosperm_zero_caps_loss(run_deck):
     dump = ("dump fin all custom 4000 final.txt id mass f_wear[1] f_wear[2] f_wear[3]\n"
             'dump_modify fin format "%d %.17g %.17g %.17g %.17g"\n')

@@ -18,6 +18,7 @@
 #define ABRASION_LAW_H
 
 #include <cmath>
+#include <math.h>   // ::cbrt: C99, also where the drop-in build compiles as C++98
 
 namespace Abrasion {
 
@@ -47,7 +48,7 @@ struct HertzContact {
 inline HertzContact hertz_contact(double normal_force, double compliance_sum, double r_eff)
 {
   HertzContact c;
-  const double root = std::cbrt(0.375 * normal_force * compliance_sum / std::sqrt(r_eff));
+  const double root = ::cbrt(0.375 * normal_force * compliance_sum / std::sqrt(r_eff));
   c.alpha = root * root;              // x^(2/3); cbrt is several times cheaper than pow
   c.a = std::sqrt(r_eff * c.alpha);
   return c;

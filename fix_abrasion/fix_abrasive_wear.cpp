@@ -43,6 +43,13 @@ namespace {
 // sliding contact's tangential force to exactly mu F_n, so only round-off separates the two.
 const double SLIDING_TOLERANCE = 1e-6;
 
+// Switches a wall fix's per-contact storage on and off. fix wall/gran has no
+// store_force_contact_stress_every; a derived class may name the protected flag, and the
+// member pointer it yields works on any FixWallGran (plain C++98, no change to LIGGGHTS).
+struct WallContactStorage : public FixWallGran {
+  static bool FixWallGran::*flag() { return &WallContactStorage::store_force_contact_stress_; }
+};
+
 // Version of the global restart record of this fix.
 const double RESTART_VERSION = 1.0;
 
@@ -236,7 +243,7 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
   peratom_flag = 1;
   size_peratom_cols = 3;
   peratom_freq = 1;
-  nevery = 1;               // end_of_step every step; removal itself every 'every_' steps
+  nevery = every_;          // end_of_step only on the steps that remove material
 
   state_id_ = new char[strlen(id) + 20];
   sprintf(state_id_, "abrasive_wear_%s", id);
@@ -278,7 +285,7 @@ void FixAbrasiveWear::post_create()
 
 int FixAbrasiveWear::setmask()
 {
-  return END_OF_STEP;
+  return END_OF_STEP | PRE_FORCE;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -311,9 +318,16 @@ void FixAbrasiveWear::init()
     for (int j = 1; j <= max_type; j++)
       friction_[i * ntype1_ + j] = mu->compute_array(i - 1, j - 1);
 
+  // with 'every N' the walls need store their contacts only on this fix's steps, unless
+  // another fix abrasive/wear reads them too
+  int n_wear_fixes = 0;
+  for (int f = 0; f < modify->nfix; f++)
+    if (strcmp(modify->fix[f]->style, style) == 0) n_wear_fixes++;
   meshes_.clear();
+  thinned_walls_.clear();
   for (size_t w = 0; w < wall_ids_.size(); w++) {
     FixWallGran *wall = find_wall(wall_ids_[w].c_str(), true);
+    if (every_ > 1 && n_wear_fixes == 1) thinned_walls_.push_back(wall);
     for (int m = 0; m < wall->n_meshes(); m++) {
       AbrasiveMesh am;
       am.mesh = wall->mesh_list()[m];
@@ -370,14 +384,39 @@ void FixAbrasiveWear::setup(int)
   vector_step_ = -1;
 }
 
+/* ----------------------------------------------------------------------
+   before the walls compute this step's contacts: do they need to store them?
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::pre_force(int)
+{
+  if (!thinned_walls_.empty()) store_wall_contacts_for(update->ntimestep);
+}
+
+/* ----------------------------------------------------------------------
+   between runs the walls store every step again, as their wall fix was asked to
+------------------------------------------------------------------------- */
+
+void FixAbrasiveWear::post_run()
+{
+  for (size_t w = 0; w < thinned_walls_.size(); w++) thinned_walls_[w]->*WallContactStorage::flag() = true;
+}
+
+void FixAbrasiveWear::store_wall_contacts_for(bigint step)
+{
+  const bool on = (step % every_ == 0);
+  for (size_t w = 0; w < thinned_walls_.size(); w++) thinned_walls_[w]->*WallContactStorage::flag() = on;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixAbrasiveWear::end_of_step()
 {
+  // called every 'every_' steps; a grain inserted in between is first seen here, before any
+  // removal (only this fix changes radius and mass), so its initial state is exact
   double **state = fix_state_->array_atom;
-  array_atom = state;   // property/atom may have grown its array this step
+  array_atom = state;   // property/atom may have grown its array
   seen_grains(state);
-  if (update->ntimestep % every_ != 0) return;
 
   const int nlocal = atom->nlocal;
   if (nlocal > nmax_scratch_) {

@@ -29,7 +29,9 @@ class FixAbrasiveWear : public Fix {
   int setmask();
   void init();
   void setup(int);
+  void pre_force(int);
   void end_of_step();
+  void post_run();
 
   double compute_scalar();
   double compute_vector(int);
@@ -64,6 +66,7 @@ class FixAbrasiveWear : public Fix {
 
   // resolved in init()
   std::vector<AbrasiveMesh> meshes_;
+  std::vector<class FixWallGran *> thinned_walls_;  // walls told to store contacts only on our steps
   class FixContactPropertyAtom *pair_contacts_;
   std::vector<double> own_compliance_;       // (1-nu)/G per type, index type
   std::vector<double> friction_;             // mu per type pair, index itype*ntype1+jtype
@@ -91,6 +94,7 @@ class FixAbrasiveWear : public Fix {
   void refresh_contact_storage_sizes();
   class FixWallGran *find_wall(const char *wall_id, bool at_init);
   void reduce_vector();
+  void store_wall_contacts_for(bigint step);
 };
 
 }

@@ -76,6 +76,25 @@ def test_every_n_counts_the_skipped_steps(run_deck):
     assert every4 == pytest.approx(every1, rel=0.02)
 
 
+def test_every_n_hands_the_walls_back_after_the_run(run_deck):
+    # with every N the walls store contacts only on the fix's steps; after the run they must
+    # store every step again: a fix with every 1 defined next must see every contact
+    base = HEADER + BOX + MATERIALS + disk() + (
+        f"create_atoms 1 single {R_AXIS} 0 {R - 1e-5} units box\n"
+        f"set atom 1 diameter {2 * R} density {RHO}\n")
+    straight = run_deck(base + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n"
+                        + "thermo_style custom step f_wear[1]\nthermo_modify format float %.16g\n"
+                        + "run 100\n").last("wear[1]")
+    handed_back = run_deck(base + f"fix thin all abrasive/wear wall walls shear_modulus {G} {G} every 7\n"
+                           + "run 50\nunfix thin\n"
+                           + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n"
+                           + "thermo_style custom step f_wear[1]\nthermo_modify format float %.16g\n"
+                           + "run 100\n").last("wear[1]")
+    assert straight > 0
+    # the grain does not move (no integrator): the same 100 steps of removal either way
+    assert handed_back == pytest.approx(straight, rel=1e-6)
+
+
 def test_scale_multiplies_removal(run_deck):
     base = run_deck(held_grain_deck("", 200)).last("wear[1]")
     scaled = run_deck(held_grain_deck("scale 3.5", 200)).last("wear[1]")

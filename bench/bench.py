@@ -1,23 +1,27 @@
-"""Benchmarks of the TADD simulator: what abrasion costs, how far one machine goes.
+"""Benchmarks of the TADD simulator: what abrasion costs, how far one machine goes, how it grows.
 
-Runs decks/in.tadd in several variants side by side on this machine and writes
-bench/RESULTS.md from the run itself (machine, commands, raw times, ratios). Not a test:
-nothing here asserts a time.
+Runs decks/in.tadd and bench/in.bed in variants on this machine and writes bench/RESULTS.md
+from the run itself (machine, commands, raw times, ratios). Not a test: nothing here asserts
+a time.
 
-    build/venv/bin/python bench/bench.py                 # the quick study (about 30 min)
-    build/venv/bin/python bench/bench.py --retention 10 --repeat 3 --only overhead,stiffness
+    build/venv/bin/python bench/bench.py                       # every study (about 1.5 h)
+    build/venv/bin/python bench/bench.py --only overhead,growth --repeat 3
 
-Each figure is a ratio of runs made in this one invocation. Step times are LIGGGHTS's own
-"Loop time" of the dehulling run divided by its steps, so the set-up stages do not count.
+Step times are LIGGGHTS's own "Loop time" of the timed run (the dehulling of the TADD deck,
+the timed run of the bed) divided by its steps, so set-up stages do not count. Costs that
+are compared (with and without the fix) are measured side by side: both runs at once, one
+per core, so that whatever else slows the machine slows both alike.
 """
 
 from __future__ import annotations
 
 import argparse
 import datetime as dt
+import math
 import os
 import platform
 import re
+import statistics
 import subprocess
 import sys
 import time
@@ -25,7 +29,12 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 LAUNCHER = ROOT / "build" / "liggghts-abrasion"
-STUDIES = ("overhead", "parallel", "acceleration", "stiffness")
+TADD = "decks/in.tadd"
+BED = "bench/in.bed"
+STUDIES = ("overhead", "parallel", "whole", "acceleration", "growth", "triangles", "stiffness")
+MPIRUN = ["mpirun", "--allow-run-as-root", "--bind-to", "none"]
+SORGHUM_RADIUS = 0.00179     # m, decks/grains/sorghum.in; bench/in.bed uses the same grain
+TADD_TRIANGLES = 168 + 576 + 96   # disk, six cups, plate (meshes/README.md)
 
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
@@ -37,137 +46,349 @@ class BenchError(RuntimeError):
 def get_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="bench.py", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--retention", type=float, default=5.0,
-                   help="dehulling time of each timed run, s (default 5)")
+    p.add_argument("--retention", type=float, default=2.0,
+                   help="dehulling time of each short timed TADD run, s (default 2)")
     p.add_argument("--repeat", type=int, default=2,
-                   help="repeats of each variant, interleaved; the fastest counts (default 2)")
+                   help="repeats of each comparison; ratios are given for each and their median (default 2)")
     p.add_argument("--only", default=",".join(STUDIES),
                    help=f"comma-separated studies to run, of {', '.join(STUDIES)}")
-    p.add_argument("--acceleration-time", type=float, default=16.0,
-                   help="retention of the scale-1 run of the wear-acceleration study, s (the "
-                        "paper's is 240; default 16 keeps the study short)")
+    p.add_argument("--whole-time", type=float, default=240.0,
+                   help="retention of the paper's whole experiment, s (default 240)")
+    p.add_argument("--acceleration-time", type=float, default=240.0,
+                   help="retention of the scale-1 run of the wear-acceleration study, s (default 240: "
+                        "the whole experiment's np 2 run is reused when it is there)")
+    p.add_argument("--growth-time", type=float, default=0.5,
+                   help="dehulling time of the TADD growth runs, s (default 0.5)")
+    p.add_argument("--grains-per-cup", default="63,250,1000",
+                   help="grains per cup of the TADD growth runs, all six cups sorghum (default 63,250,1000)")
+    p.add_argument("--bed-grains", default="10000,100000",
+                   help="grains of the single beds of the growth study (default 10000,100000)")
+    p.add_argument("--reuse", action="store_true",
+                   help="reuse a finished run found in --work under the same name and options "
+                        "(for resuming long studies; the table says which runs were reused)")
     p.add_argument("--work", type=Path, default=ROOT / "runs" / "bench",
                    help="folder for the runs' output (default runs/bench)")
     p.add_argument("--output", type=Path, default=ROOT / "bench" / "RESULTS.md")
     return p
 
 
-def run_deck(name: str, work: Path, np: int = 1, **variables) -> dict:
-    """Run decks/in.tadd once; return its dehulling loop time, steps, atoms and wall time."""
-    out = work / name
-    cmd = [str(LAUNCHER), "-in", "decks/in.tadd", "-log", "none", "-echo", "none",
-           "-var", "out", str(out), "-var", "dump_every", "0"]
+# --- running LIGGGHTS ------------------------------------------------------------------------
+
+def command(deck: str, out: Path, np: int, variables: dict) -> list[str]:
+    cmd = [str(LAUNCHER), "-in", deck, "-log", "none", "-echo", "none", "-var", "out", str(out)]
+    if deck == TADD:
+        cmd += ["-var", "dump_every", "0"]
     for key, value in variables.items():
         cmd += ["-var", key, str(value)]
-    if np > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "-np", str(np)] + cmd
-    print(f"[bench] {name}: {' '.join(cmd[-2 * len(variables):])} (np {np})", flush=True)
-    start = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, errors="replace")
-    wall = time.perf_counter() - start
-    if proc.returncode != 0:
-        raise BenchError(f"{name} failed (exit {proc.returncode}):\n{proc.stdout[-2000:]}")
+    return (MPIRUN + ["-np", str(np)] + cmd) if np > 1 else cmd
+
+
+def steps_wanted(deck: str, variables: dict) -> int:
+    if deck == BED:
+        return int(variables.get("steps", 1000))
+    return round(float(variables.get("retention", 60)) / float(variables.get("dt", 1e-5)))
+
+
+def parse_run(name: str, deck: str, np: int, variables: dict, out: Path, wall: float, cmd) -> dict:
     log = (out / "log.liggghts").read_text(errors="replace")
-    retention = float(variables.get("retention", 60))
-    dtime = float(variables.get("dt", 1e-5))
-    steps_wanted = round(retention / dtime)
+    want = steps_wanted(deck, variables)
     loops = [m for m in (LOOP.match(l) for l in log.splitlines()) if m]
-    dehull = [m for m in loops if int(m.group(3)) == steps_wanted]
-    if not dehull:
-        raise BenchError(f"{name}: no dehulling run of {steps_wanted} steps in {out}/log.liggghts")
-    m = dehull[-1]
+    timed = [m for m in loops if int(m.group(3)) == want]
+    if not timed:
+        raise BenchError(f"{name}: no timed run of {want} steps in {out}/log.liggghts")
+    m = timed[-1]
     result = {"name": name, "np": np, "loop": float(m.group(1)), "steps": int(m.group(3)),
-              "atoms": int(m.group(4)), "wall": wall, "cmd": " ".join(cmd), "out": out}
+              "atoms": int(m.group(4)), "wall": wall, "cmd": " ".join(cmd), "out": out,
+              "reused": False}
     result["step_us"] = 1e6 * result["loop"] / result["steps"]
-    result["s_per_sim_s"] = result["loop"] / retention
-    removal = out / "removal.txt"
-    if removal.exists():
-        rows = [l.split() for l in removal.read_text().splitlines() if l.strip() and not l.startswith("#")]
-        result["pct_sorghum"] = float(rows[-1][-2])
-        result["pct_millet"] = float(rows[-1][-1])
+    # particle-steps per second per core
+    result["throughput"] = result["atoms"] * result["steps"] / result["loop"] / np
+    if deck == TADD:
+        result["s_per_sim_s"] = result["loop"] / float(variables.get("retention", 60))
+        removal = out / "removal.txt"
+        if removal.exists():
+            rows = [l.split() for l in removal.read_text().splitlines() if l.strip() and not l.startswith("#")]
+            result["pct_sorghum"] = float(rows[-1][-2])
+            result["pct_millet"] = float(rows[-1][-1])
     return result
+
+
+class Run:
+    """One LIGGGHTS process; start() it, then finish() it (several may run at once)."""
+
+    def __init__(self, name, work, deck=TADD, np=1, reuse=False, **variables):
+        self.name, self.deck, self.np, self.variables = name, deck, np, variables
+        self.out = work / name
+        self.cmd = command(deck, self.out, np, variables)
+        self.reuse = reuse
+        self.proc = None
+
+    def _reusable(self):
+        marker = self.out / "bench_cmd.txt"
+        return (self.reuse and marker.exists() and (self.out / "wall_seconds.txt").exists()
+                and marker.read_text().split("\n")[0] == " ".join(self.cmd[self.cmd.index("-in"):]))
+
+    def start(self):
+        if self._reusable():
+            return self
+        print(f"[bench] {self.name}: {' '.join(self.cmd[self.cmd.index('-in'):])} (np {self.np})", flush=True)
+        self.out.mkdir(parents=True, exist_ok=True)
+        self.log = open(self.out / "stdout.txt", "w")
+        self.t0 = time.perf_counter()
+        self.proc = subprocess.Popen(self.cmd, cwd=ROOT, stdout=self.log, stderr=subprocess.STDOUT)
+        return self
+
+    def finish(self) -> dict:
+        if self.proc is None:
+            wall = float((self.out / "wall_seconds.txt").read_text())
+            r = parse_run(self.name, self.deck, self.np, self.variables, self.out, wall, self.cmd)
+            r["reused"] = True
+            return r
+        code = self.proc.wait()
+        wall = time.perf_counter() - self.t0
+        self.log.close()
+        if code != 0:
+            tail = (self.out / "stdout.txt").read_text(errors="replace")[-2000:]
+            raise BenchError(f"{self.name} failed (exit {code}):\n{tail}")
+        (self.out / "bench_cmd.txt").write_text(" ".join(self.cmd[self.cmd.index("-in"):]) + "\n")
+        (self.out / "wall_seconds.txt").write_text(f"{wall:.3f}\n")
+        return parse_run(self.name, self.deck, self.np, self.variables, self.out, wall, self.cmd)
+
+
+def run_one(name, work, **kw) -> dict:
+    return Run(name, work, **kw).start().finish()
+
+
+def side_by_side(a: Run, b: Run) -> tuple[dict, dict]:
+    """Both runs at once, one per core: the machine's ups and downs hit both alike."""
+    a.start(), b.start()
+    return a.finish(), b.finish()
 
 
 def fastest(runs):
     return min(runs, key=lambda r: r["loop"])
 
 
+def ratio_text(ratios):
+    return ", ".join(f"{x:.3f}" for x in ratios)
+
+
+# --- studies -----------------------------------------------------------------------------------
+
 def study_overhead(args, work):
-    variants = [("bare", {"abrasion": 0}), ("walls_only", {"wear_pair": "no"}), ("full", {})]
-    runs = {name: [] for name, _ in variants}
+    variants = [("full", {}), ("walls_only", {"wear_pair": "no"}),
+                ("every_step", {"wear_every": 1})]
+    pairs = {name: [] for name, _ in variants}
     for rep in range(args.repeat):
         for name, extra in variants:
-            runs[name].append(run_deck(f"overhead_{name}_{rep}", work, retention=args.retention, **extra))
-    best = {name: fastest(r) for name, r in runs.items()}
-    base = best["bare"]["step_us"]
+            fix, bare = side_by_side(
+                Run(f"overhead_{name}_{rep}", work, retention=args.retention, **extra),
+                Run(f"overhead_bare_for_{name}_{rep}", work, retention=args.retention, abrasion=0))
+            pairs[name].append((fix, bare))
+    atoms = pairs["full"][0][0]["atoms"]
     lines = ["## Overhead of fix abrasive/wear",
              "",
-             f"The default 6-cup deck (3 sorghum, 3 millet, {best['full']['atoms']} grains), np 1, "
-             f"{args.retention:g} s of dehulling at 1500 rpm; fastest of {args.repeat} interleaved runs. "
-             "`bare` is `-var abrasion 0`: no fix, no stored contacts (LIGGGHTS alone); `walls_only` "
-             "is `-var wear_pair no`. Target: full / bare <= 1.05.",
+             f"The default 6-cup deck (3 sorghum, 3 millet, {atoms} grains), np 1, {args.retention:g} s "
+             "of dehulling at 1500 rpm. Each variant ran side by side with `bare` (`-var abrasion 0`: "
+             "no fix, no stored contacts, LIGGGHTS alone), one per core, "
+             f"{args.repeat} times. `full` is the deck as it is (removal every 10 steps, "
+             "`-var wear_every 10`: the walls and the pair style store contacts only on those steps); "
+             "`walls_only` is `-var wear_pair no`; `every_step` is `-var wear_every 1` (every contact "
+             "stored and read every step). Target: full / bare <= 1.05.",
              "",
-             "| variant | step time (us) | all runs (us) | ratio to bare |",
-             "|---|---|---|---|"]
+             "| variant | step time (us) | bare beside it (us) | ratios of the pairs | median ratio |",
+             "|---|---|---|---|---|"]
     for name, _ in variants:
-        allr = ", ".join(f"{r['step_us']:.1f}" for r in runs[name])
-        lines.append(f"| {name} | {best[name]['step_us']:.1f} | {allr} | {best[name]['step_us'] / base:.3f} |")
-    return lines, [r for rs in runs.values() for r in rs]
+        ratios = [f["loop"] / b["loop"] for f, b in pairs[name]]
+        fix_us = ", ".join(f"{f['step_us']:.1f}" for f, _ in pairs[name])
+        bare_us = ", ".join(f"{b['step_us']:.1f}" for _, b in pairs[name])
+        lines.append(f"| {name} | {fix_us} | {bare_us} | {ratio_text(ratios)} | {statistics.median(ratios):.3f} |")
+    return lines, [r for ps in pairs.values() for p in ps for r in p]
 
 
 def study_parallel(args, work):
     runs = {1: [], 2: []}
     for rep in range(args.repeat):
         for np in (1, 2):
-            runs[np].append(run_deck(f"parallel_np{np}_{rep}", work, np=np, retention=args.retention))
+            runs[np].append(run_one(f"parallel_np{np}_{rep}", work, np=np, retention=args.retention))
     b1, b2 = fastest(runs[1]), fastest(runs[2])
-    lines = ["## One machine: np 1 against np 2",
+    lines = ["## One machine: np 1 against np 2 (short runs)",
              "",
-             f"The default deck, {args.retention:g} s of dehulling; fastest of {args.repeat}. "
-             "Wall seconds per simulated second of dehulling, and what the paper's whole "
-             "experiment (240 s retention) would take at that rate (an extrapolation, marked so).",
+             f"The default deck, {args.retention:g} s of dehulling; fastest of {args.repeat}, one "
+             "after the other. With two processes the mill is cut at x = 0, between the cups "
+             "(`processors * * 1` and a box a little longer in x): cups 1, 2, 6 against 3, 4, 5.",
              "",
-             "| np | step time (us) | s per simulated s | 240 s retention (extrapolated, min) |",
+             "| np | step time (us), all runs | s per simulated s | 240 s retention at that rate (min) |",
              "|---|---|---|---|"]
     for np, b in ((1, b1), (2, b2)):
-        lines.append(f"| {np} | {b['step_us']:.1f} | {b['s_per_sim_s']:.2f} | {240 * b['s_per_sim_s'] / 60:.1f} |")
+        allr = ", ".join(f"{r['step_us']:.1f}" for r in runs[np])
+        lines.append(f"| {np} | {allr} | {b['s_per_sim_s']:.2f} | {240 * b['s_per_sim_s'] / 60:.1f} |")
     lines += ["", f"Speed-up np 2 / np 1: {b1['loop'] / b2['loop']:.2f} (target >= 1.7)."]
     return lines, runs[1] + runs[2]
+
+
+def whole_run(args, work, np):
+    return Run(f"whole_np{np}", work, np=np, reuse=args.reuse, retention=args.whole_time)
+
+
+def study_whole(args, work):
+    t = args.whole_time
+    r2 = whole_run(args, work, 2).start().finish()
+    r1 = whole_run(args, work, 1).start().finish()
+    lines = [f"## The paper's whole experiment: 6 cups, {t:g} s retention",
+             "",
+             "The default deck (3 sorghum, 3 millet cups, calibrated abrasive) run to the end, "
+             "np 1 and np 2. Wall time is the whole run (generation, consolidation, spin-up, "
+             "dehulling, output); step time is the dehulling's.",
+             "",
+             "| np | wall time (min) | dehulling step time (us) | sorghum % | millet % | run |",
+             "|---|---|---|---|---|---|"]
+    for np, r in ((1, r1), (2, r2)):
+        lines.append(f"| {np} | {r['wall'] / 60:.1f} | {r['step_us']:.1f} | {r['pct_sorghum']:.3f} | "
+                     f"{r['pct_millet']:.3f} | {'reused' if r['reused'] else 'this invocation'} |")
+    lines += ["", f"Speed-up np 2 / np 1 (dehulling loop): {r1['loop'] / r2['loop']:.2f}, whole run: "
+              f"{r1['wall'] / r2['wall']:.2f} (target >= 1.7). Target: under 10 minutes at np 2 "
+              f"({'met' if r2['wall'] < 600 else 'not met'}: {r2['wall'] / 60:.1f} min)."]
+    return lines, [r1, r2]
 
 
 def study_acceleration(args, work):
     t1 = args.acceleration_time
     runs = []
     for s in (1, 4, 16):
-        runs.append((s, run_deck(f"acceleration_s{s}", work, retention=t1 / s, wear_scale=s,
-                                 output_every=t1 / s / 4)))
+        if s == 1 and t1 == args.whole_time:
+            run = whole_run(args, work, 2)
+            run.reuse = True      # the whole experiment's np 2 run, if it was made
+        else:
+            run = Run(f"acceleration_s{s}", work, np=2, reuse=args.reuse, retention=t1 / s, wear_scale=s)
+        runs.append((s, run.start().finish()))
     base = runs[0][1]
     lines = ["## Wear acceleration",
              "",
-             f"`-var wear_scale s -var retention {t1:g}/s`: the same removal in 1/s of the time, if "
-             "the flow does not care how fast the grains shrink. % removed at the end against s = 1.",
+             f"`-var wear_scale s -var retention {t1:g}/s` at np 2: the same removal in 1/s of the "
+             "time, if the flow does not care how fast the grains shrink. (`wear_scale` multiplies the "
+             "calibrated scale of decks/calibration.in.) % removed at the end against s = 1.",
              "",
-             "| s | retention (s) | sorghum % | millet % | diff sorghum (pp) | diff millet (pp) | wall time (s) | time saved |",
+             "| s | retention (s) | sorghum % | millet % | diff sorghum (pp) | diff millet (pp) | wall time (min) | time saved |",
              "|---|---|---|---|---|---|---|---|"]
     for s, r in runs:
-        lines.append(f"| {s} | {t1 / s:g} | {r['pct_sorghum']:.4f} | {r['pct_millet']:.4f} | "
-                     f"{r['pct_sorghum'] - base['pct_sorghum']:+.4f} | {r['pct_millet'] - base['pct_millet']:+.4f} | "
-                     f"{r['wall']:.0f} | {base['wall'] / r['wall']:.1f}x |")
+        lines.append(f"| {s} | {t1 / s:g} | {r['pct_sorghum']:.3f} | {r['pct_millet']:.3f} | "
+                     f"{r['pct_sorghum'] - base['pct_sorghum']:+.3f} | {r['pct_millet'] - base['pct_millet']:+.3f} | "
+                     f"{r['wall'] / 60:.1f} | {base['wall'] / r['wall']:.1f}x |")
     ok = [s for s, r in runs if abs(r['pct_sorghum'] - base['pct_sorghum']) <= 0.2
           and abs(r['pct_millet'] - base['pct_millet']) <= 0.2]
-    lines += ["", f"Within 0.2 percentage points of s = 1 up to s = {max(ok)} (at {t1:g} s; the "
-              "answer at the paper's 240 s needs `--acceleration-time 240`)."]
+    top = max(s for s in ok if all(x in ok for x in (1, 4, 16) if x <= s))
+    lines += ["", f"Within 0.2 percentage points of s = 1 up to s = {top} at {t1:g} s."]
     return lines, [r for _, r in runs]
+
+
+def bed_radius(grains: int, layers: int = 10) -> float:
+    """The wall radius bench/in.bed computes for this many grains (same formula)."""
+    a = 2 * 1.02 * SORGHUM_RADIUS
+    return a * (math.sqrt(grains / (layers * math.pi)) + 1)
+
+
+def bed_meshes(work: Path, grains: int, refine: int = 1, layers: int = 10) -> tuple[Path, float, int]:
+    """Disk and wall of a bed, from meshes/disk.geo and meshes/cups.geo; returns (folder,
+    radius, triangles). refine k makes the triangles k times smaller each way."""
+    radius = bed_radius(grains, layers)
+    folder = work / f"meshes_bed{grains}_refine{refine}"
+    folder.mkdir(parents=True, exist_ok=True)
+    height = (layers + 2) * 2 * 1.02 * SORGHUM_RADIUS
+    jobs = [("bed_disk.stl", "disk.geo", ["disk_radius", radius, "disk_segments", 24 * refine,
+                                           "disk_rings", 4 * refine]),
+            ("bed_wall.stl", "cups.geo", ["n_cups", 1, "cup_circle_radius", 0, "cup_radius", radius,
+                                           "cup_height", height, "gap", 0,
+                                           "cup_segments", 24 * refine, "cup_rows", 2 * refine])]
+    triangles = 0
+    for stl, geo, numbers in jobs:
+        flags = []
+        for k in range(0, len(numbers), 2):
+            flags += ["-setnumber", str(numbers[k]), repr(numbers[k + 1])]
+        target = folder / stl
+        proc = subprocess.run(["gmsh", "-2", "-format", "stl", "-v", "1"] + flags
+                              + [str(ROOT / "meshes" / geo), "-o", str(target)],
+                              capture_output=True, text=True)
+        if proc.returncode != 0 or not target.exists():
+            raise BenchError(f"gmsh failed on {geo}: {proc.stdout[-500:]}{proc.stderr[-500:]}")
+        triangles += target.read_text().count("facet normal")
+    return folder, radius, triangles
+
+
+def bed_pair(args, work, grains, refine, tag, rep):
+    folder, radius, triangles = bed_meshes(work, grains, refine)
+    common = dict(deck=BED, grains=grains, mesh_dir=folder, bed_radius=f"{radius:.9g}")
+    fix, bare = side_by_side(Run(f"{tag}_full_{rep}", work, **common),
+                             Run(f"{tag}_bare_{rep}", work, abrasion=0, **common))
+    fix["triangles"] = bare["triangles"] = triangles
+    return fix, bare
+
+
+def growth_row(label, grains, triangles, pairs):
+    full = [f for f, _ in pairs]
+    bare = [b for _, b in pairs]
+    ratios = [f["loop"] / b["loop"] for f, b in pairs]
+    return (f"| {label} | {grains} | {triangles} | {statistics.median(f['step_us'] for f in full):.0f} | "
+            f"{statistics.median(f['throughput'] for f in full) / 1e6:.2f} | "
+            f"{statistics.median(b['throughput'] for b in bare) / 1e6:.2f} | {ratio_text(ratios)} |")
+
+
+GROWTH_HEADER = ["| bed | grains | triangles | step time, fix (us) | fix: M particle-steps/s/core | "
+                 "bare LIGGGHTS: M particle-steps/s/core | fix / bare (each pair) |",
+                 "|---|---|---|---|---|---|---|"]
+
+
+def study_growth(args, work):
+    rows, runs = [], []
+    for n in [int(x) for x in args.grains_per_cup.split(",")]:
+        pairs = []
+        six = {f"cup{k}": "sorghum" for k in range(1, 7)}
+        for rep in range(args.repeat):
+            pairs.append(side_by_side(
+                Run(f"growth_tadd{n}_full_{rep}", work, grains=n, retention=args.growth_time, **six),
+                Run(f"growth_tadd{n}_bare_{rep}", work, grains=n, retention=args.growth_time,
+                    abrasion=0, **six)))
+        rows.append(growth_row(f"TADD, {n} per cup", pairs[0][0]["atoms"], TADD_TRIANGLES, pairs))
+        runs += [r for p in pairs for r in p]
+    for n in [int(x) for x in args.bed_grains.split(",")]:
+        pairs = [bed_pair(args, work, n, 1, f"growth_bed{n}", rep) for rep in range(args.repeat)]
+        rows.append(growth_row("one bed on a disk", pairs[0][0]["atoms"], pairs[0][0]["triangles"], pairs))
+        runs += [r for p in pairs for r in p]
+    lines = ["## Growth: grains",
+             "",
+             f"np 1, fix and bare LIGGGHTS side by side, {args.repeat} pairs (medians; ratios of each "
+             f"pair). TADD: all six cups sorghum, {args.growth_time:g} s of dehulling at 1500 rpm "
+             "(1000 per cup is the paper's 30 g sample; more than one wave of generation). Beds: "
+             "bench/in.bed, sorghum on a lattice 10 layers deep in one cylindrical wall on a disk at "
+             "300 rpm, 1000 timed steps after 2500; the same 168 + 96 triangles whatever the bed's size.",
+             ""] + GROWTH_HEADER + rows
+    return lines, runs
+
+
+def study_triangles(args, work):
+    n = int(args.bed_grains.split(",")[0])
+    rows, runs = [], []
+    for refine in (1, 2, 4, 8):
+        pairs = [bed_pair(args, work, n, refine, f"triangles_bed{n}_refine{refine}", rep)
+                 for rep in range(args.repeat)]
+        rows.append(growth_row(f"refine {refine}", pairs[0][0]["atoms"], pairs[0][0]["triangles"], pairs))
+        runs += [r for p in pairs for r in p]
+    lines = ["## Growth: mesh triangles",
+             "",
+             f"The bed of {n} grains with its disk and wall meshed k times finer each way "
+             "(k^2 times the triangles), np 1, fix and bare side by side.",
+             ""] + GROWTH_HEADER + rows
+    return lines, runs
 
 
 def study_stiffness(args, work):
     t = min(args.retention, 1.0)
-    soft = run_deck("stiffness_soft", work, retention=t)
-    true = run_deck("stiffness_true", work, retention=t, youngs=2.6e9, dt=1e-6)
+    soft = run_one("stiffness_soft", work, retention=t)
+    true = run_one("stiffness_true", work, retention=t, youngs=2.6e9, dt=1e-6)
     lines = ["## True stiffness",
              "",
              f"E = 2.6 GPa (G = 1 GPa, nu = 0.3) needs dt = 1e-6 s; the default is E = 2e7 Pa at "
-             f"dt = 1e-5 s. {t:g} s of dehulling, np 1.",
+             f"dt = 1e-5 s. {t:g} s of dehulling, np 1, one after the other.",
              "",
              "| run | dt (s) | step time (us) | s per simulated s | sorghum % | millet % |",
              "|---|---|---|---|---|---|"]
@@ -175,7 +396,8 @@ def study_stiffness(args, work):
         lines.append(f"| {label} | {d:g} | {r['step_us']:.1f} | {r['s_per_sim_s']:.1f} | "
                      f"{r['pct_sorghum']:.4f} | {r['pct_millet']:.4f} |")
     lines += ["", f"Cost of the true stiffness: {true['s_per_sim_s'] / soft['s_per_sim_s']:.1f}x the "
-              "wall time per simulated second."]
+              "wall time per simulated second; the paper's 240 s would take "
+              f"{240 * true['s_per_sim_s'] / 3600:.1f} h at np 1."]
     return lines, [soft, true]
 
 
@@ -210,7 +432,8 @@ def main(argv=None) -> int:
     for study in studies:
         lines, runs = globals()[f"study_{study}"](args, args.work)
         sections += lines + [""]
-        commands += [f"- {r['name']}: `{r['cmd']}` (loop {r['loop']:.2f} s, wall {r['wall']:.1f} s)" for r in runs]
+        commands += [f"- {r['name']}: `{r['cmd']}` (loop {r['loop']:.2f} s, wall {r['wall']:.1f} s"
+                     f"{', reused from an earlier invocation' if r['reused'] else ''})" for r in runs]
         args.output.write_text("\n".join(header + sections + ["## Runs", ""] + commands) + "\n")
         print(f"[bench] {study} done; {args.output} updated", flush=True)
     return 0

@@ -77,6 +77,24 @@ def test_sample_mass_sets_grains_per_cup(tadd):
     assert int(float(info["grains_cup4"])) == round(0.5e-3 / grain_mass)
 
 
+def test_a_sample_larger_than_one_wave_is_generated_in_waves(tadd):
+    # one wave places grains without contacts in at most 30 % of the insertion volume of a cup
+    r = RADIUS["sorghum"]
+    rins, height = CUP_RADIUS - r - 0.0005, HEIGHT - 2 * (r + 0.0005)
+    one_wave = math.floor(0.3 * math.pi * rins ** 2 * height / (4 / 3 * math.pi * r ** 3))
+    n = one_wave + 40
+    run = tadd("waves", **dict(QUICK, grains=n, cup2="empty", cup3="empty", cup4="empty",
+                                 cup5="empty", cup6="empty"))
+    log = run.file("log.liggghts")
+    waves = [l for l in log.splitlines() if l.startswith("Generation wave")]
+    assert waves and waves[0].startswith("Generation wave 1: ") and f"of {n} grains" in waves[0]
+    grains = run.grains("grains_consolidated.txt")
+    assert len(grains) == n
+    x0, y0 = cup_centre(1)
+    assert all(math.hypot(g["x"] - x0, g["y"] - y0) <= CUP_RADIUS for g in grains)
+    assert "Grains lost from cups: 0" in log
+
+
 @pytest.fixture(scope="module")
 def spinning(tadd):
     return tadd("spinning", **dict(QUICK, max_consolidation=3, retention=0.05, output_every=0.01))
@@ -144,6 +162,9 @@ def test_still_disk_removes_nothing(blank):
     ({"mesh_dir": "/nonexistent"}, "mesh_dir"),
     ({"wear_pair": "maybe"}, "wear_pair"),
     ({"abrasion": 2}, "abrasion"),
+    ({"wear_every": 0}, "wear_every"),
+    ({"wear_every": 2.5}, "wear_every"),
+    ({"wear_every": "often"}, "wear_every"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

@@ -108,8 +108,16 @@ sweep: build meshes $(BUILD)/.venv
 
 # make bench: benchmarks (not tests), written to bench/RESULTS.md; BENCH_ARGS for bench.py options
 BENCH_ARGS ?=
-bench: build meshes $(BUILD)/.venv
+# (the profile study needs perf: Debian's linux-perf, installed here if missing)
+bench: build meshes $(BUILD)/.venv $(BUILD)/.bench-debs
 	$(PY) bench/bench.py $(BENCH_ARGS)
+
+$(BUILD)/.bench-debs: | $(BUILD)/.debs
+	@dpkg-query -W -f='$${Status}' linux-perf 2>/dev/null | grep -q "install ok installed" || { \
+	  echo "Installing Debian packages: linux-perf"; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq linux-perf; }
+	@touch $@
 
 # --- drop-in check: our fix compiled inside the upstream LIGGGHTS source tree ---------------
 dropin: $(BUILD)/.debs

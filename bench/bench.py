@@ -31,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 LAUNCHER = ROOT / "build" / "liggghts-abrasion"
 TADD = "decks/in.tadd"
 BED = "bench/in.bed"
-STUDIES = ("overhead", "parallel", "whole", "acceleration", "growth", "triangles", "stiffness")
+STUDIES = ("overhead", "profile", "parallel", "whole", "acceleration", "growth", "triangles", "stiffness")
 MPIRUN = ["mpirun", "--allow-run-as-root", "--bind-to", "none"]
 SORGHUM_RADIUS = 0.00179     # m, decks/grains/sorghum.in; bench/in.bed uses the same grain
 TADD_TRIANGLES = 168 + 576 + 96   # disk, six cups, plate (meshes/README.md)
@@ -138,13 +138,27 @@ class Run:
         self.proc = subprocess.Popen(self.cmd, cwd=ROOT, stdout=self.log, stderr=subprocess.STDOUT)
         return self
 
+    def progress(self) -> str:
+        removal = self.out / "removal.txt"
+        if self.deck == TADD and removal.exists():
+            rows = [l.split() for l in removal.read_text().splitlines() if l.strip() and not l.startswith("#")]
+            if rows:
+                return f"{float(rows[-1][1]):g} of {self.variables.get('retention', 60)} s of dehulling"
+        return "setting up" if self.deck == TADD else "running"
+
     def finish(self) -> dict:
         if self.proc is None:
             wall = float((self.out / "wall_seconds.txt").read_text())
             r = parse_run(self.name, self.deck, self.np, self.variables, self.out, wall, self.cmd)
             r["reused"] = True
             return r
-        code = self.proc.wait()
+        while True:   # long runs: say how far they are, once a minute
+            try:
+                code = self.proc.wait(timeout=60)
+                break
+            except subprocess.TimeoutExpired:
+                print(f"[bench] {self.name}: {self.progress()} after {time.perf_counter() - self.t0:.0f} s",
+                      flush=True)
         wall = time.perf_counter() - self.t0
         self.log.close()
         if code != 0:
@@ -204,6 +218,61 @@ def study_overhead(args, work):
         bare_us = ", ".join(f"{b['step_us']:.1f}" for _, b in pairs[name])
         lines.append(f"| {name} | {fix_us} | {bare_us} | {ratio_text(ratios)} | {statistics.median(ratios):.3f} |")
     return lines, [r for ps in pairs.values() for p in ps for r in p]
+
+
+# symbols of this project, and LIGGGHTS's storage of contacts done for it
+FIX_SYMBOLS = ("FixAbrasiveWear", "Abrasion::", "cbrt", "FixContactPropertyAtom::add_partner",
+               "add_contactforce_stress_wall", "FixContactPropertyAtom::pack_comm",
+               "FixContactPropertyAtom::unpack_comm")
+
+
+def perf_profile(name, work, seconds, **variables):
+    """perf record one np 1 run; returns (top symbols [(share %, symbol)], share of FIX_SYMBOLS)."""
+    out = work / name
+    out.mkdir(parents=True, exist_ok=True)
+    data = out / "perf.data"
+    cmd = ["perf", "record", "-F", "499", "-g", "-o", str(data), "--"] + command(TADD, out, 1, dict(
+        retention=seconds, **variables))
+    print(f"[bench] {name}: perf record, {seconds:g} s of dehulling", flush=True)
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, errors="replace")
+    if proc.returncode != 0:
+        raise BenchError(f"{name}: perf record failed:\n{proc.stderr[-1500:]}")
+    report = subprocess.run(["perf", "report", "-i", str(data), "--no-children", "--sort", "symbol",
+                             "--stdio", "-g", "none"], capture_output=True, text=True, errors="replace")
+    rows = []
+    for line in report.stdout.splitlines():
+        m = re.match(r"^\s+([0-9.]+)%\s+\[\.\]\s+(.+?)\s*$", line)
+        if m:
+            rows.append((float(m.group(1)), re.sub(r"(\s+-)+\s*$", "", m.group(2)).strip()))
+    ours = sum(share for share, sym in rows if any(k in sym for k in FIX_SYMBOLS))
+    return rows, ours
+
+
+def study_profile(args, work):
+    import shutil
+    if shutil.which("perf") is None:
+        return ["## Profile", "", "Skipped: `perf` is not installed (Debian package linux-perf)."], []
+    seconds = max(args.retention, 5.0)
+    profiles = {label: perf_profile(f"profile_{label}", work, seconds, wear_every=every)
+                for label, every in (("every_step", 1), ("every_10", 10))}
+    lines = ["## Profile of the fix (perf)",
+             "",
+             f"`perf record -g` of the default deck at np 1, {seconds:g} s of dehulling (the set-up "
+             "stages are in the profile too, alike in both). Share of the samples in this project's "
+             "code and in LIGGGHTS's storage of contacts made for it "
+             f"({', '.join(f'`{k}`' for k in FIX_SYMBOLS)}): before, with every contact stored and "
+             "read every step (`-var wear_every 1`, what the first version did), and after, the "
+             "default (`wear_every 10`; the walls store contacts only on the fix's steps).",
+             "",
+             "| run | share in the fix and its storage | top symbols |",
+             "|---|---|---|"]
+    for label, (rows, ours) in profiles.items():
+        top = "; ".join(f"{sym.split('(')[0][-60:]} {share:.1f} %" for share, sym in rows[:6])
+        lines.append(f"| {label} | {ours:.1f} % | {top} |")
+        fix_rows = [(share, sym) for share, sym in rows if any(k in sym for k in FIX_SYMBOLS)]
+        lines.append(f"| {label}: the fix's symbols | | " + "; ".join(
+            f"{sym.split('(')[0][-60:]} {share:.2f} %" for share, sym in fix_rows[:6]) + " |")
+    return lines, []
 
 
 def study_parallel(args, work):
@@ -333,13 +402,26 @@ def growth_row(label, grains, triangles, pairs):
             f"{statistics.median(b['throughput'] for b in bare) / 1e6:.2f} | {ratio_text(ratios)} |")
 
 
+def growth_exponent(points) -> str:
+    """Step time ~ x^p between the first and the last of (x, step time) points: p."""
+    (x0, t0), (x1, t1) = points[0], points[-1]
+    if len(points) < 2 or x1 == x0:
+        return "n/a"
+    return f"{math.log(t1 / t0) / math.log(x1 / x0):.2f}"
+
+
 GROWTH_HEADER = ["| bed | grains | triangles | step time, fix (us) | fix: M particle-steps/s/core | "
                  "bare LIGGGHTS: M particle-steps/s/core | fix / bare (each pair) |",
                  "|---|---|---|---|---|---|---|"]
 
 
+def median_point(pairs, key="atoms"):
+    """(grains or triangles, median step time with the fix) of a row of pairs."""
+    return pairs[0][0][key], statistics.median(f["step_us"] for f, _ in pairs)
+
+
 def study_growth(args, work):
-    rows, runs = [], []
+    rows, runs, tadd_points, bed_points = [], [], [], []
     for n in [int(x) for x in args.grains_per_cup.split(",")]:
         pairs = []
         six = {f"cup{k}": "sorghum" for k in range(1, 7)}
@@ -350,10 +432,12 @@ def study_growth(args, work):
                     abrasion=0, **six)))
         rows.append(growth_row(f"TADD, {n} per cup", pairs[0][0]["atoms"], TADD_TRIANGLES, pairs))
         runs += [r for p in pairs for r in p]
+        tadd_points.append(median_point(pairs))
     for n in [int(x) for x in args.bed_grains.split(",")]:
         pairs = [bed_pair(args, work, n, 1, f"growth_bed{n}", rep) for rep in range(args.repeat)]
         rows.append(growth_row("one bed on a disk", pairs[0][0]["atoms"], pairs[0][0]["triangles"], pairs))
         runs += [r for p in pairs for r in p]
+        bed_points.append(median_point(pairs))
     lines = ["## Growth: grains",
              "",
              f"np 1, fix and bare LIGGGHTS side by side, {args.repeat} pairs (medians; ratios of each "
@@ -362,22 +446,28 @@ def study_growth(args, work):
              "bench/in.bed, sorghum on a lattice 10 layers deep in one cylindrical wall on a disk at "
              "300 rpm, 1000 timed steps after 2500; the same 168 + 96 triangles whatever the bed's size.",
              ""] + GROWTH_HEADER + rows
+    lines += ["", f"Step time with the fix grows as grains^p: p = {growth_exponent(tadd_points)} over the "
+              f"TADD rows, p = {growth_exponent(bed_points)} over the beds (p = 1: constant cost per "
+              "grain)."]
     return lines, runs
 
 
 def study_triangles(args, work):
     n = int(args.bed_grains.split(",")[0])
-    rows, runs = [], []
+    rows, runs, points = [], [], []
     for refine in (1, 2, 4, 8):
         pairs = [bed_pair(args, work, n, refine, f"triangles_bed{n}_refine{refine}", rep)
                  for rep in range(args.repeat)]
         rows.append(growth_row(f"refine {refine}", pairs[0][0]["atoms"], pairs[0][0]["triangles"], pairs))
         runs += [r for p in pairs for r in p]
+        points.append(median_point(pairs, "triangles"))
     lines = ["## Growth: mesh triangles",
              "",
              f"The bed of {n} grains with its disk and wall meshed k times finer each way "
              "(k^2 times the triangles), np 1, fix and bare side by side.",
              ""] + GROWTH_HEADER + rows
+    lines += ["", f"Step time with the fix grows as triangles^p: p = {growth_exponent(points)} "
+              "(first to last row)."]
     return lines, runs
 
 

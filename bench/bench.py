@@ -329,14 +329,14 @@ def study_acceleration(args, work):
             run = whole_run(args, work, 2)
             run.reuse = True      # the whole experiment's np 2 run, if it was made
         else:
-            run = Run(f"acceleration_s{s}", work, np=2, reuse=args.reuse, retention=t1 / s, wear_scale=s)
+            run = Run(f"acceleration_s{s}", work, np=2, reuse=args.reuse, retention=t1 / s, wear_speedup=s)
         runs.append((s, run.start().finish()))
     base = runs[0][1]
     lines = ["## Wear acceleration",
              "",
-             f"`-var wear_scale s -var retention {t1:g}/s` at np 2: the same removal in 1/s of the "
-             "time, if the flow does not care how fast the grains shrink. (`wear_scale` multiplies the "
-             "calibrated scale of decks/calibration.in.) % removed at the end against s = 1.",
+             f"`-var wear_speedup s -var retention {t1:g}/s` at np 2: the same removal in 1/s of the "
+             "time, if the flow does not care how fast the grains shrink (`wear_speedup` multiplies the "
+             "calibrated scale of decks/calibration.in). % removed at the end against s = 1.",
              "",
              "| s | retention (s) | sorghum % | millet % | diff sorghum (pp) | diff millet (pp) | wall time (min) | time saved |",
              "|---|---|---|---|---|---|---|---|"]

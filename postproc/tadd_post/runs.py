@@ -86,6 +86,19 @@ class RunInfo:
     extra: Dict[str, str] = field(default_factory=dict)
 
     @property
+    def speedup(self) -> float:
+        """Wear acceleration of the run (-var wear_speedup, 1 if absent): one simulated second
+        stands for this many seconds of the experiment."""
+        value = self.extra.get("wear_speedup", "1")
+        try:
+            s = float(value)
+        except ValueError:
+            raise FileFormatError(self.path, f"wear_speedup is not a number: {value!r}") from None
+        if not s >= 1:
+            raise FileFormatError(self.path, f"wear_speedup must be >= 1, got {value}")
+        return s
+
+    @property
     def grain_types(self) -> List[str]:
         """Grains present, in the order of their first cup."""
         out: List[str] = []
@@ -248,7 +261,8 @@ class Run:
 
     def removal(self) -> pd.DataFrame:
         """% material removed (eq 19) per cup: tidy columns ``step t_s cup grain pct_removed``,
-        filled cups only, samples with t_s >= 0 (the dehulling clock has started)."""
+        filled cups only, samples with t_s >= 0 (the dehulling clock has started). t_s is the
+        experiment's time: the simulated time times the run's wear_speedup."""
         if "removal" not in self._cache:
             df = self.removal_table()
             df = df[df["v_t_dehull"] >= 0]
@@ -256,7 +270,7 @@ class Run:
             for k in self.info.filled_cups:
                 frames.append(pd.DataFrame({
                     "step": df["TimeStep"].to_numpy(),
-                    "t_s": df["v_t_dehull"].to_numpy(),
+                    "t_s": df["v_t_dehull"].to_numpy() * self.info.speedup,
                     "cup": k,
                     "grain": self.info.cups[k],
                     "pct_removed": df[f"v_pct_cup{k}"].to_numpy(),
@@ -281,7 +295,7 @@ class Run:
                 cups = [f"v_pct_cup{k}" for k, name in self.info.cups.items() if name == g]
                 pct = df[cups].mean(axis=1).to_numpy()
             frames.append(pd.DataFrame({"step": df["TimeStep"].to_numpy(),
-                                        "t_s": df["v_t_dehull"].to_numpy(),
+                                        "t_s": df["v_t_dehull"].to_numpy() * self.info.speedup,
                                         "grain": g, "pct_removed": pct}))
         return pd.concat(frames, ignore_index=True)
 
@@ -323,7 +337,8 @@ class Run:
                 if self.info.cups[cup] == EMPTY:
                     continue
                 frames.append(pd.DataFrame({
-                    "step": df["TimeStep"].to_numpy(), "t_s": df["v_t_dehull"].to_numpy(),
+                    "step": df["TimeStep"].to_numpy(),
+                    "t_s": df["v_t_dehull"].to_numpy() * self.info.speedup,
                     "cup": cup, "grain": self.info.cups[cup], "quantity": m.group(1),
                     "value": df[col].to_numpy()}))
             if not frames:

@@ -165,6 +165,7 @@ def test_still_disk_removes_nothing(blank):
     ({"wear_every": 0}, "wear_every"),
     ({"wear_every": 2.5}, "wear_every"),
     ({"wear_every": "often"}, "wear_every"),
+    ({"wear_speedup": 0.5}, "wear_speedup"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

@@ -80,6 +80,24 @@ def test_removal_tidy_matches_file():
     assert run.t_end == raw[-1, 1]
 
 
+def test_accelerated_run_speaks_experiment_time(run_copy):
+    # -var wear_speedup 4: one simulated second stands for four of the experiment
+    raw = np.loadtxt(RUN_SMALL / "removal.txt", comments="#")
+    p = run_copy / "run_info.txt"
+    p.write_text(p.read_text() + "wear_speedup 4\n")
+    run = Run(run_copy)
+    assert run.info.speedup == 4.0
+    rem = run.removal()
+    np.testing.assert_allclose(rem[rem["cup"] == 1]["t_s"], 4.0 * raw[:, 1])
+    np.testing.assert_allclose(rem[rem["cup"] == 1]["pct_removed"], raw[:, 2])
+    pooled = run.removal_pooled()
+    np.testing.assert_allclose(pooled[pooled.grain == "millet"]["t_s"], 4.0 * raw[:, 1])
+    assert run.t_end == pytest.approx(4.0 * raw[-1, 1])
+    p.write_text(p.read_text().replace("wear_speedup 4", "wear_speedup 0.5"))
+    with pytest.raises(FileFormatError, match="wear_speedup must be >= 1, got 0.5"):
+        Run(run_copy).removal()
+
+
 def test_empty_cup_with_removal_is_refused(run_copy):
     p = run_copy / "run_info.txt"
     p.write_text(p.read_text().replace("cup6 millet", "cup6 empty").replace("grains_cup6 4",

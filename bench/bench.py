@@ -150,7 +150,8 @@ class Run:
         if self.proc is None:
             wall = float((self.out / "wall_seconds.txt").read_text())
             r = parse_run(self.name, self.deck, self.np, self.variables, self.out, wall, self.cmd)
-            r["reused"] = True
+            note = self.out / "bench_note.txt"
+            r["reused"] = note.read_text().strip() if note.exists() else True
             return r
         while True:   # long runs: say how far they are, once a minute
             try:
@@ -415,13 +416,20 @@ GROWTH_HEADER = ["| bed | grains | triangles | step time, fix (us) | fix: M part
                  "|---|---|---|---|---|---|---|"]
 
 
+PLOT_DATA: dict = {}     # (x, step time) series of the growth studies, for bench/growth.png
+
+
+def median_bare(pairs, key="atoms"):
+    return pairs[0][1][key], statistics.median(b["step_us"] for _, b in pairs)
+
+
 def median_point(pairs, key="atoms"):
     """(grains or triangles, median step time with the fix) of a row of pairs."""
     return pairs[0][0][key], statistics.median(f["step_us"] for f, _ in pairs)
 
 
 def study_growth(args, work):
-    rows, runs, tadd_points, bed_points = [], [], [], []
+    rows, runs, tadd_points, bed_points, tadd_pairs, bed_pairs = [], [], [], [], [], []
     for n in [int(x) for x in args.grains_per_cup.split(",")]:
         pairs = []
         six = {f"cup{k}": "sorghum" for k in range(1, 7)}
@@ -433,11 +441,13 @@ def study_growth(args, work):
         rows.append(growth_row(f"TADD, {n} per cup", pairs[0][0]["atoms"], TADD_TRIANGLES, pairs))
         runs += [r for p in pairs for r in p]
         tadd_points.append(median_point(pairs))
+        tadd_pairs.append(pairs)
     for n in [int(x) for x in args.bed_grains.split(",")]:
         pairs = [bed_pair(args, work, n, 1, f"growth_bed{n}", rep) for rep in range(args.repeat)]
         rows.append(growth_row("one bed on a disk", pairs[0][0]["atoms"], pairs[0][0]["triangles"], pairs))
         runs += [r for p in pairs for r in p]
         bed_points.append(median_point(pairs))
+        bed_pairs.append(pairs)
     lines = ["## Growth: grains",
              "",
              f"np 1, fix and bare LIGGGHTS side by side, {args.repeat} pairs (medians; ratios of each "
@@ -446,6 +456,9 @@ def study_growth(args, work):
              "bench/in.bed, sorghum on a lattice 10 layers deep in one cylindrical wall on a disk at "
              "300 rpm, 1000 timed steps after 2500; the same 168 + 96 triangles whatever the bed's size.",
              ""] + GROWTH_HEADER + rows
+    PLOT_DATA["grains"] = {"TADD": tadd_points, "bed": bed_points,
+                           "TADD bare": [median_bare(p) for p in tadd_pairs],
+                           "bed bare": [median_bare(p) for p in bed_pairs]}
     lines += ["", f"Step time with the fix grows as grains^p: p = {growth_exponent(tadd_points)} over the "
               f"TADD rows, p = {growth_exponent(bed_points)} over the beds (p = 1: constant cost per "
               "grain)."]
@@ -454,18 +467,20 @@ def study_growth(args, work):
 
 def study_triangles(args, work):
     n = int(args.bed_grains.split(",")[0])
-    rows, runs, points = [], [], []
+    rows, runs, points, bare_points = [], [], [], []
     for refine in (1, 2, 4, 8):
         pairs = [bed_pair(args, work, n, refine, f"triangles_bed{n}_refine{refine}", rep)
                  for rep in range(args.repeat)]
         rows.append(growth_row(f"refine {refine}", pairs[0][0]["atoms"], pairs[0][0]["triangles"], pairs))
         runs += [r for p in pairs for r in p]
         points.append(median_point(pairs, "triangles"))
+        bare_points.append(median_bare(pairs, "triangles"))
     lines = ["## Growth: mesh triangles",
              "",
              f"The bed of {n} grains with its disk and wall meshed k times finer each way "
              "(k^2 times the triangles), np 1, fix and bare side by side.",
              ""] + GROWTH_HEADER + rows
+    PLOT_DATA["triangles"] = {"bed": points, "bed bare": bare_points}
     lines += ["", f"Step time with the fix grows as triangles^p: p = {growth_exponent(points)} "
               "(first to last row)."]
     return lines, runs
@@ -489,6 +504,39 @@ def study_stiffness(args, work):
               "wall time per simulated second; the paper's 240 s would take "
               f"{240 * true['s_per_sim_s'] / 3600:.1f} h at np 1."]
     return lines, [soft, true]
+
+
+def growth_plot(path: Path) -> bool:
+    """Step time against grains and against triangles (log-log), if those studies ran."""
+    if not PLOT_DATA:
+        return False
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    panels = [k for k in ("grains", "triangles") if k in PLOT_DATA]
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.2), squeeze=False)
+    for ax, key in zip(axes[0], panels):
+        for label, pts in PLOT_DATA[key].items():
+            if pts:
+                xs, ys = zip(*pts)
+                ax.plot(xs, [y / 1000 for y in ys], "o--" if "bare" in label else "o-", label=label)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("grains" if key == "grains" else "mesh triangles")
+        ax.set_ylabel("step time at np 1 (ms)")
+        ax.set_title(f"cost against {key}")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
+
+
+def reused_text(r) -> str:
+    if not r["reused"]:
+        return ""
+    return ", reused: " + (r["reused"] if isinstance(r["reused"], str) else "made by an earlier invocation")
 
 
 def machine_lines():
@@ -523,7 +571,11 @@ def main(argv=None) -> int:
         lines, runs = globals()[f"study_{study}"](args, args.work)
         sections += lines + [""]
         commands += [f"- {r['name']}: `{r['cmd']}` (loop {r['loop']:.2f} s, wall {r['wall']:.1f} s"
-                     f"{', reused from an earlier invocation' if r['reused'] else ''})" for r in runs]
+                     f"{reused_text(r)})" for r in runs]
+        plot = args.output.with_name("growth.png")
+        if study in ("growth", "triangles") and growth_plot(plot):
+            if f"![growth]({plot.name})" not in "\n".join(sections):
+                sections += [f"![growth]({plot.name})", ""]
         args.output.write_text("\n".join(header + sections + ["## Runs", ""] + commands) + "\n")
         print(f"[bench] {study} done; {args.output} updated", flush=True)
     return 0

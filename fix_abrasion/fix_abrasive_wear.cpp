@@ -318,7 +318,7 @@ void FixAbrasiveWear::init()
     for (int j = 1; j <= max_type; j++)
       friction_[i * ntype1_ + j] = mu->compute_array(i - 1, j - 1);
 
-  // with 'every N' the walls need store their contacts only on this fix's steps, unless
+  // with every N the walls need to store their contacts only on this fix's steps, unless
   // another fix abrasive/wear reads them too
   int n_wear_fixes = 0;
   for (int f = 0; f < modify->nfix; f++)

@@ -63,17 +63,17 @@ def test_held_grain_matches_law(run_deck, args, model, per, k_over_h):
     assert rows[-1]["fn"] > 0.01
     removed = rows[-1]["wear[1]"]
     assert removed > 0
-    assert removed == pytest.approx(expected, rel=0.01)
+    assert removed == pytest.approx(expected, rel=0.01, abs=0)
     # shear stress diagnostic: tau = mu F_n / (pi a^2) on the sliding contact
     fn = rows[-1]["fn"]
     a = (3.0 / 8.0 * fn * (1 - POISSON) / G * R) ** (1.0 / 3.0)
-    assert rows[-1]["wear[6]"] == pytest.approx(0.65 * fn / (math.pi * a * a), rel=1e-3)
+    assert rows[-1]["wear[6]"] == pytest.approx(0.65 * fn / (math.pi * a * a), rel=1e-3, abs=0)
 
 
 def test_every_n_counts_the_skipped_steps(run_deck):
     every1 = run_deck(held_grain_deck("", 400)).last("wear[1]")
     every4 = run_deck(held_grain_deck("every 4", 400)).last("wear[1]")
-    assert every4 == pytest.approx(every1, rel=0.02)
+    assert every4 == pytest.approx(every1, rel=0.02, abs=0)
 
 
 def test_every_n_hands_the_walls_back_after_the_run(run_deck):
@@ -91,14 +91,33 @@ def test_every_n_hands_the_walls_back_after_the_run(run_deck):
                            + "thermo_style custom step f_wear[1]\nthermo_modify format float %.16g\n"
                            + "run 100\n").last("wear[1]")
     assert straight > 0
-    # the grain does not move (no integrator): the same 100 steps of removal either way
-    assert handed_back == pytest.approx(straight, rel=1e-6)
+    # the grain does not move (no integrator): the same 100 steps of removal either way, but
+    # for the little the first fix took off the grain (1e-4 of it); none if the walls had
+    # kept storing only every 7th step and the second fix saw one step in 7
+    assert handed_back == pytest.approx(straight, rel=1e-3, abs=0)
+
+
+def test_two_fixes_on_one_wall_both_see_every_contact(run_deck):
+    # a fix with every 7 must not hide the wall's contacts from a fix with every 1
+    base = HEADER + BOX + MATERIALS + disk() + (
+        f"create_atoms 1 single {R_AXIS} 0 {R - 1e-5} units box\n"
+        f"set atom 1 diameter {2 * R} density {RHO}\n")
+    out = "thermo_style custom step f_wear[1]\nthermo_modify format float %.16g\nrun 100\n"
+    alone = run_deck(base + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n" + out)
+    both = run_deck(base + f"fix thin all abrasive/wear wall walls shear_modulus {G} {G} every 7\n"
+                    + f"fix wear all abrasive/wear wall walls shear_modulus {G} {G}\n" + out)
+    assert alone.last("wear[1]") > 0
+    # (the other fix shrinks the grain a little too: 1e-4 of the removal, not a factor 7)
+    assert both.last("wear[1]") == pytest.approx(alone.last("wear[1]"), rel=1e-3, abs=0)
 
 
 def test_scale_multiplies_removal(run_deck):
     base = run_deck(held_grain_deck("", 200)).last("wear[1]")
     scaled = run_deck(held_grain_deck("scale 3.5", 200)).last("wear[1]")
-    assert scaled == pytest.approx(3.5 * base, rel=1e-6)
+    # 3.5 times the removal, but for the overlap the held grain loses as it shrinks 3.5 times
+    # faster (1e-3 of it); a wrong scale would be off by far more
+    assert scaled == pytest.approx(3.5 * base, rel=3e-3, abs=0)
+    assert scaled != pytest.approx(base, rel=0.5, abs=0)
 
 
 def resting_bed(omega, integrate, steps, wear_args=""):
@@ -174,9 +193,9 @@ def test_mass_balance_many_grains(run_deck):
     final = rows[-1]
     assert final["wear[1]"] > 1e-3 * initial      # enough removal for the balance to mean something
     assert final["wear[4]"] > 0                    # grain-grain abrasion took part
-    assert final["mass"] + final["wear[1]"] == pytest.approx(initial, rel=1e-12)
-    assert final["wear[3]"] + final["wear[4]"] == pytest.approx(final["wear[1]"], rel=1e-12)
-    assert final["wear[2]"] == pytest.approx(100 * final["wear[1]"] / initial, rel=1e-9)
+    assert final["mass"] + final["wear[1]"] == pytest.approx(initial, rel=1e-12, abs=0)
+    assert final["wear[3]"] + final["wear[4]"] == pytest.approx(final["wear[1]"], rel=1e-12, abs=0)
+    assert final["wear[2]"] == pytest.approx(100 * final["wear[1]"] / initial, rel=1e-9, abs=0)
 
 
 def test_every_n_reads_grain_contacts_on_its_steps(run_deck):
@@ -185,8 +204,8 @@ def test_every_n_reads_grain_contacts_on_its_steps(run_deck):
     one = run_deck(falling_grains(3000, wear_args="scale 5000")).thermo()[-1]
     five = run_deck(falling_grains(3000, wear_args="scale 5000 every 5")).thermo()[-1]
     assert five["wear[4]"] > 0
-    assert five["wear[4]"] == pytest.approx(one["wear[4]"], rel=0.5)
-    assert five["wear[1]"] == pytest.approx(one["wear[1]"], rel=0.5)
+    assert five["wear[4]"] == pytest.approx(one["wear[4]"], rel=0.5, abs=0)
+    assert five["wear[1]"] == pytest.approx(one["wear[1]"], rel=0.5, abs=0)
 
 
 def test_hull_then_endosperm_zero_caps_loss(run_deck):
@@ -200,7 +219,7 @@ def test_hull_then_endosperm_zero_caps_loss(run_deck):
     assert max(lost) > 0.0499                      # some grain did reach its hull's end
     no_hull = sum(1 for g in grains if g["f_wear[3]"] == 0.0)
     assert no_hull > 0
-    assert run.last("wear[7]") == pytest.approx(100.0 * no_hull / len(grains), rel=1e-12)
+    assert run.last("wear[7]") == pytest.approx(100.0 * no_hull / len(grains), rel=1e-12, abs=0)
 
 
 def moving_grain(np):
@@ -270,7 +289,7 @@ def test_inserted_grains_are_picked_up(run_deck):
             + "thermo_modify format float %.16g\nthermo 500\nrun 3000\n")
     final = run_deck(text).thermo()[-1]
     assert final["Atoms"] >= 10
-    assert final["r0min"] == pytest.approx(R, rel=1e-12)    # every grain has its first radius
+    assert final["r0min"] == pytest.approx(R, rel=1e-12, abs=0)    # every grain has its first radius
     assert final["wear[1]"] > 0
 
 
@@ -287,4 +306,4 @@ def test_wall_redefined_between_runs_is_followed(run_deck):
     removed_2 = after[-1]["wear[1]"] - removed_1
     assert removed_1 > 0
     assert after[0]["wear[1]"] == removed_1                     # state carried over
-    assert removed_2 == pytest.approx(2 * removed_1, rel=0.05)
+    assert removed_2 == pytest.approx(2 * removed_1, rel=0.05, abs=0)

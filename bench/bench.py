@@ -566,16 +566,20 @@ def main(argv=None) -> int:
     args.work.mkdir(parents=True, exist_ok=True)
     header = ["# Benchmark results", "", "Written by `bench/bench.py` from the runs it made; "
               "re-run with `make bench`.", ""] + machine_lines() + [""]
-    sections, commands = [], []
-    for study in studies:
+    done, commands = {}, []
+    plot = args.output.with_name("growth.png")
+    for study in studies:           # in the order asked for; written in the order of STUDIES
         lines, runs = globals()[f"study_{study}"](args, args.work)
-        sections += lines + [""]
+        done[study] = lines + [""]
+        if study in ("growth", "triangles") and growth_plot(plot):
+            done["figure"] = [f"![cost against grains and triangles]({plot.name})", ""]
         commands += [f"- {r['name']}: `{r['cmd']}` (loop {r['loop']:.2f} s, wall {r['wall']:.1f} s"
                      f"{reused_text(r)})" for r in runs]
-        plot = args.output.with_name("growth.png")
-        if study in ("growth", "triangles") and growth_plot(plot):
-            if f"![growth]({plot.name})" not in "\n".join(sections):
-                sections += [f"![growth]({plot.name})", ""]
+        order = [s for s in STUDIES if s in done]
+        if "figure" in done:        # the growth figure after the last growth table
+            last = max(order.index(s) for s in ("growth", "triangles") if s in order)
+            order.insert(last + 1, "figure")
+        sections = [l for s in order for l in done[s]]
         args.output.write_text("\n".join(header + sections + ["## Runs", ""] + commands) + "\n")
         print(f"[bench] {study} done; {args.output} updated", flush=True)
     return 0

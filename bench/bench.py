@@ -133,6 +133,7 @@ class Run:
             return self
         print(f"[bench] {self.name}: {' '.join(self.cmd[self.cmd.index('-in'):])} (np {self.np})", flush=True)
         self.out.mkdir(parents=True, exist_ok=True)
+        (self.out / "bench_cmd.txt").unlink(missing_ok=True)   # a run killed now is never reused
         self.log = open(self.out / "stdout.txt", "w")
         self.t0 = time.perf_counter()
         self.proc = subprocess.Popen(self.cmd, cwd=ROOT, stdout=self.log, stderr=subprocess.STDOUT)
@@ -387,9 +388,11 @@ def bed_meshes(work: Path, grains: int, refine: int = 1, layers: int = 10) -> tu
 
 def bed_pair(args, work, grains, refine, tag, rep):
     folder, radius, triangles = bed_meshes(work, grains, refine)
-    common = dict(deck=BED, grains=grains, mesh_dir=folder, bed_radius=f"{radius:.9g}")
-    fix, bare = side_by_side(Run(f"{tag}_full_{rep}", work, **common),
-                             Run(f"{tag}_bare_{rep}", work, abrasion=0, **common))
+    # time at least 1e8 particle-steps (10 s or so), so that the side-by-side runs overlap
+    steps = min(20000, max(1000, round(1e8 / grains)))
+    common = dict(deck=BED, grains=grains, steps=steps, mesh_dir=folder, bed_radius=f"{radius:.9g}")
+    fix, bare = side_by_side(Run(f"{tag}_full_{rep}", work, reuse=args.reuse, **common),
+                             Run(f"{tag}_bare_{rep}", work, reuse=args.reuse, abrasion=0, **common))
     fix["triangles"] = bare["triangles"] = triangles
     return fix, bare
 
@@ -435,9 +438,10 @@ def study_growth(args, work):
         six = {f"cup{k}": "sorghum" for k in range(1, 7)}
         for rep in range(args.repeat):
             pairs.append(side_by_side(
-                Run(f"growth_tadd{n}_full_{rep}", work, grains=n, retention=args.growth_time, **six),
-                Run(f"growth_tadd{n}_bare_{rep}", work, grains=n, retention=args.growth_time,
-                    abrasion=0, **six)))
+                Run(f"growth_tadd{n}_full_{rep}", work, reuse=args.reuse, grains=n,
+                    retention=args.growth_time, **six),
+                Run(f"growth_tadd{n}_bare_{rep}", work, reuse=args.reuse, grains=n,
+                    retention=args.growth_time, abrasion=0, **six)))
         rows.append(growth_row(f"TADD, {n} per cup", pairs[0][0]["atoms"], TADD_TRIANGLES, pairs))
         runs += [r for p in pairs for r in p]
         tadd_points.append(median_point(pairs))
@@ -454,7 +458,8 @@ def study_growth(args, work):
              f"pair). TADD: all six cups sorghum, {args.growth_time:g} s of dehulling at 1500 rpm "
              "(1000 per cup is the paper's 30 g sample; more than one wave of generation). Beds: "
              "bench/in.bed, sorghum on a lattice 10 layers deep in one cylindrical wall on a disk at "
-             "300 rpm, 1000 timed steps after 2500; the same 168 + 96 triangles whatever the bed's size.",
+             "300 rpm, 1e8 particle-steps timed (1000 steps at 10^5 grains) after 2500 steps; the same "
+             "168 + 96 triangles whatever the bed's size.",
              ""] + GROWTH_HEADER + rows
     PLOT_DATA["grains"] = {"TADD": tadd_points, "bed": bed_points,
                            "TADD bare": [median_bare(p) for p in tadd_pairs],

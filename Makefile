@@ -82,12 +82,19 @@ run: build meshes $(BUILD)/.venv
 # make validate: the paper's validation runs, sorghum and millet at 60 s (covering 15, 30, 45 s)
 # and at 240 s, each compared with the experiment. Long: not part of make test.
 # (VALIDATE_SHORT and VALIDATE_LONG shorten them for a quick check of the machinery.)
-VALIDATE_DIR   ?= runs/validate
-VALIDATE_SHORT ?= 60
-VALIDATE_LONG  ?= 240
+# VALIDATE_SPEEDUP=4 runs the long one with the wear 4x faster for a quarter of the time
+# (-var wear_speedup; 240 s in about 6.5 min instead of 25 at np 2, within 0.03 percentage
+# points of the unaccelerated run: bench/RESULTS.md, "Wear acceleration").
+VALIDATE_DIR     ?= runs/validate
+VALIDATE_SHORT   ?= 60
+VALIDATE_LONG    ?= 240
+VALIDATE_SPEEDUP ?= 1
+VALIDATE_LONG_RUN = $(shell awk -v s='$(VALIDATE_SPEEDUP)' -v t='$(VALIDATE_LONG)' \
+  'BEGIN { if (s ~ /^[0-9]+([.][0-9]*)?$$/ && s >= 1) print t / s }' 2>/dev/null)
 validate: build meshes $(BUILD)/.venv
+	$(if $(VALIDATE_LONG_RUN),,$(error make validate: VALIDATE_SPEEDUP must be a number >= 1, got '$(VALIDATE_SPEEDUP)'))
 	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/short -var retention $(VALIDATE_SHORT) $(RUN_VARS)
-	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/long -var retention $(VALIDATE_LONG) $(RUN_VARS)
+	$(MPIRUN) -np $(RUN_NP) $(LAUNCHER) -in decks/in.tadd -log none -echo none -var out $(VALIDATE_DIR)/long -var retention $(VALIDATE_LONG_RUN) -var wear_speedup $(VALIDATE_SPEEDUP) $(RUN_VARS)
 	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/short
 	$(VENV)/bin/tadd-post report $(VALIDATE_DIR)/long
 	@echo "=== $(VALIDATE_SHORT) s run against the experiment ==="

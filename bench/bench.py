@@ -37,6 +37,7 @@ SORGHUM_RADIUS = 0.00179     # m, decks/grains/sorghum.in; bench/in.bed uses the
 TADD_TRIANGLES = 168 + 576 + 96   # disk, six cups, plate (meshes/README.md)
 
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+NLOCAL = re.compile(r"^Nlocal:\s+([0-9.eE+-]+) ave ([0-9.eE+-]+) max", re.M)
 
 
 class BenchError(RuntimeError):
@@ -63,6 +64,8 @@ def get_parser() -> argparse.ArgumentParser:
                    help="grains per cup of the TADD growth runs, all six cups sorghum (default 63,250,1000)")
     p.add_argument("--bed-grains", default="10000,100000",
                    help="grains of the single beds of the growth study (default 10000,100000)")
+    p.add_argument("--parallel-repeat", type=int, default=4,
+                   help="rounds of np 1 and np 2 runs in the parallel study (default 4)")
     p.add_argument("--reuse", action="store_true",
                    help="reuse a finished run found in --work under the same name and options "
                         "(for resuming long studies; the table says which runs were reused)")
@@ -101,6 +104,11 @@ def parse_run(name: str, deck: str, np: int, variables: dict, out: Path, wall: f
               "atoms": int(m.group(4)), "wall": wall, "cmd": " ".join(cmd), "out": out,
               "reused": False}
     result["step_us"] = 1e6 * result["loop"] / result["steps"]
+    # the grains each process held at the end of the timed run: "Nlocal: ave A max B min C"
+    tail = log[log.find(m.group(0)):]
+    split = NLOCAL.search(tail)
+    if split:
+        result["nlocal_ave"], result["nlocal_max"] = float(split.group(1)), float(split.group(2))
     # particle-steps per second per core
     result["throughput"] = result["atoms"] * result["steps"] / result["loop"] / np
     if deck == TADD:
@@ -140,12 +148,18 @@ class Run:
         return self
 
     def progress(self) -> str:
-        removal = self.out / "removal.txt"
-        if self.deck == TADD and removal.exists():
-            rows = [l.split() for l in removal.read_text().splitlines() if l.strip() and not l.startswith("#")]
-            if rows:
-                return f"{float(rows[-1][1]):g} of {self.variables.get('retention', 60)} s of dehulling"
-        return "setting up" if self.deck == TADD else "running"
+        if self.deck != TADD:
+            return "running"
+        stages = self.out / "stages.txt"
+        stage = stages.read_text().split()[-2] if stages.exists() and stages.read_text().split() else ""
+        if stage != "dehulling":
+            return f"setting up ({stage or 'starting'})"
+        # the dehulling thermo lines: step, t_dehull, ... (also without the fix, which writes removal.txt)
+        log = (self.out / "log.liggghts").read_text(errors="replace").splitlines()[-5:]
+        times = [l.split()[1] for l in log if len(l.split()) > 2 and l.split()[0].isdigit()]
+        if times:
+            return f"{float(times[-1]):g} of {self.variables.get('retention', 60)} s of dehulling"
+        return "dehulling"
 
     def finish(self) -> dict:
         if self.proc is None:
@@ -177,12 +191,18 @@ def run_one(name, work, **kw) -> dict:
 
 def side_by_side(a: Run, b: Run) -> tuple[dict, dict]:
     """Both runs at once, one per core: the machine's ups and downs hit both alike."""
+    if not (a._reusable() and b._reusable()):   # half a pair is never reused: both run again
+        a.reuse = b.reuse = False
     a.start(), b.start()
     return a.finish(), b.finish()
 
 
 def fastest(runs):
     return min(runs, key=lambda r: r["loop"])
+
+
+def step_text(runs):
+    return ", ".join(f"{r['step_us']:.1f}" for r in runs)
 
 
 def ratio_text(ratios):
@@ -198,8 +218,9 @@ def study_overhead(args, work):
     for rep in range(args.repeat):
         for name, extra in variants:
             fix, bare = side_by_side(
-                Run(f"overhead_{name}_{rep}", work, retention=args.retention, **extra),
-                Run(f"overhead_bare_for_{name}_{rep}", work, retention=args.retention, abrasion=0))
+                Run(f"overhead_{name}_{rep}", work, reuse=args.reuse, retention=args.retention, **extra),
+                Run(f"overhead_bare_for_{name}_{rep}", work, reuse=args.reuse, retention=args.retention,
+                    abrasion=0))
             pairs[name].append((fix, bare))
     atoms = pairs["full"][0][0]["atoms"]
     lines = ["## Overhead of fix abrasive/wear",
@@ -277,50 +298,132 @@ def study_profile(args, work):
     return lines, []
 
 
+ALL_SORGHUM = {f"cup{k}": "sorghum" for k in range(1, 7)}
+BEST_NP2_STEP = {}    # fastest np 2 step of the default deck in this invocation (parallel study)
+
+
 def study_parallel(args, work):
-    runs = {1: [], 2: []}
-    for rep in range(args.repeat):
-        for np in (1, 2):
-            runs[np].append(run_one(f"parallel_np{np}_{rep}", work, np=np, retention=args.retention))
-    b1, b2 = fastest(runs[1]), fastest(runs[2])
+    """np 1 against np 2, interleaved; and what this machine gives any two processes at once."""
+    decks = (("default", {}), ("sorghum", ALL_SORGHUM))
+    runs = {(d, np): [] for d, _ in decks for np in (1, 2)}
+    twice = []
+    for rep in range(args.parallel_repeat):
+        for d, extra in decks:
+            for np in (1, 2):
+                runs[d, np].append(run_one(f"parallel_{d}_np{np}_{rep}", work, np=np, reuse=args.reuse,
+                                           retention=args.retention, **extra))
+        # two independent np 1 runs at once: the most two processes can get out of this machine
+        twice.append(side_by_side(Run(f"parallel_twice_a_{rep}", work, reuse=args.reuse, retention=args.retention),
+                                  Run(f"parallel_twice_b_{rep}", work, reuse=args.reuse, retention=args.retention)))
+    solo = runs["default", 1]
+    BEST_NP2_STEP["default"] = min(r["step_us"] for r in runs["default", 2])
+    # each ratio from runs made one right after the other: the VM's speed drifts between minutes
+    cap = [2 * s["loop"] / ((a["loop"] + b["loop"]) / 2) for s, (a, b) in zip(solo, twice)]
     lines = ["## One machine: np 1 against np 2 (short runs)",
              "",
-             f"The default deck, {args.retention:g} s of dehulling; fastest of {args.repeat}, one "
-             "after the other. With two processes the mill is cut at x = 0, between the cups "
-             "(`processors * * 1` and a box a little longer in x): cups 1, 2, 6 against 3, 4, 5.",
+             f"{args.retention:g} s of dehulling, np 1 and np 2 one right after the other, "
+             f"{args.parallel_repeat} times in turn (this VM's speed drifts by 20-30 % over minutes, "
+             "so each ratio comes from neighbouring runs, and the median of them is given). With two "
+             "processes the mill is cut at x = 0, between the cups (`processors * * 1` and a box a "
+             "little longer in x): cups 1, 2, 6 against 3, 4, 5. `default` is the deck as it is "
+             "(cups 1-3 sorghum, 4-6 millet: one process gets two millet cups); `sorghum` has all six "
+             "cups sorghum (three cups each). `machine` is what this machine gives any two processes: "
+             "two independent np 1 runs of the default deck at once against one alone "
+             "(2 x time alone / time of each beside the other).",
              "",
-             "| np | step time (us), all runs | s per simulated s | 240 s retention at that rate (min) |",
-             "|---|---|---|---|"]
-    for np, b in ((1, b1), (2, b2)):
-        allr = ", ".join(f"{r['step_us']:.1f}" for r in runs[np])
-        lines.append(f"| {np} | {allr} | {b['s_per_sim_s']:.2f} | {240 * b['s_per_sim_s'] / 60:.1f} |")
-    lines += ["", f"Speed-up np 2 / np 1: {b1['loop'] / b2['loop']:.2f} (target >= 1.7)."]
-    return lines, runs[1] + runs[2]
+             "| deck | grains per process (largest, mean) | np 1 step (us) | np 2 step (us) | "
+             "speed-up of each pair | median speed-up | machine x balance |",
+             "|---|---|---|---|---|---|---|"]
+    summary = {}
+    for d, _ in decks:
+        one, two = runs[d, 1], runs[d, 2]
+        ups = [a["loop"] / b["loop"] for a, b in zip(one, two)]
+        split = two[-1]
+        balance = split["nlocal_ave"] / split["nlocal_max"]
+        summary[d] = statistics.median(ups)
+        lines.append(f"| {d} | {split['nlocal_max']:g}, {split['nlocal_ave']:g} | {step_text(one)} | "
+                     f"{step_text(two)} | {ratio_text(ups)} | {summary[d]:.2f} | "
+                     f"{statistics.median(cap) * balance:.2f} |")
+    beside = ", ".join(f"{(a['step_us'] + b['step_us']) / 2:.1f}" for a, b in twice)
+    lines.append(f"| machine | - | alone: {step_text(solo)} | beside each other: {beside} | "
+                 f"{ratio_text(cap)} | {statistics.median(cap):.2f} | - |")
+    lines += ["", f"Speed-up np 2 / np 1: default deck {summary['default']:.2f}, all sorghum "
+              f"{summary['sorghum']:.2f} (target >= 1.7); this machine gives two processes "
+              f"{statistics.median(cap):.2f} at most. `machine x balance` is what a perfect parallel "
+              "code would reach with that split of the grains (mean / largest share)."]
+    return lines, [r for rs in runs.values() for r in rs] + [r for p in twice for r in p]
 
 
 def whole_run(args, work, np):
     return Run(f"whole_np{np}", work, np=np, reuse=args.reuse, retention=args.whole_time)
 
 
+def preset_value(grain: str, name: str) -> float:
+    """A number of a grain preset, decks/grains/<grain>.in ('variable NAME equal VALUE')."""
+    text = (ROOT / "decks" / "grains" / f"{grain}.in").read_text()
+    m = re.search(rf"^variable\s+{name}\s+equal\s+([0-9.eE+-]+)", text, re.M)
+    if not m:
+        raise BenchError(f"decks/grains/{grain}.in has no 'variable {name} equal ...'")
+    return float(m.group(1))
+
+
+def deck_default(name: str) -> float:
+    """The default of a -var of decks/in.tadd ('variable NAME index VALUE')."""
+    m = re.search(rf"^variable\s+{name}\s+index\s+([0-9.eE+-]+)", (ROOT / TADD).read_text(), re.M)
+    if not m:
+        raise BenchError(f"{TADD} has no 'variable {name} index ...'")
+    return float(m.group(1))
+
+
+def rayleigh_time(radius: float, density: float, youngs: float, poisson: float) -> float:
+    """Rayleigh time of a grain, s: the usual bound on a DEM time step (a fraction of it)."""
+    shear = youngs / (2 * (1 + poisson))
+    return math.pi * radius * math.sqrt(density / shear) / (0.1631 * poisson + 0.8766)
+
+
 def study_whole(args, work):
     t = args.whole_time
     r2 = whole_run(args, work, 2).start().finish()
     r1 = whole_run(args, work, 1).start().finish()
+    # LIGGGHTS alone on the same deck (no fix, no stored contacts): the floor of any fix
+    bare = Run("whole_bare_np2", work, np=2, reuse=args.reuse, retention=t, abrasion=0).start().finish()
     lines = [f"## The paper's whole experiment: 6 cups, {t:g} s retention",
              "",
              "The default deck (3 sorghum, 3 millet cups, calibrated abrasive) run to the end, "
-             "np 1 and np 2. Wall time is the whole run (generation, consolidation, spin-up, "
-             "dehulling, output); step time is the dehulling's.",
+             "np 1 and np 2, and LIGGGHTS alone (`-var abrasion 0`: no fix, no stored contacts) at "
+             "np 2. Wall time is the whole run (generation, consolidation, spin-up, dehulling, "
+             "output); step time is the dehulling's.",
              "",
-             "| np | wall time (min) | dehulling step time (us) | sorghum % | millet % | run |",
-             "|---|---|---|---|---|---|"]
-    for np, r in ((1, r1), (2, r2)):
-        lines.append(f"| {np} | {r['wall'] / 60:.1f} | {r['step_us']:.1f} | {r['pct_sorghum']:.3f} | "
-                     f"{r['pct_millet']:.3f} | {'reused' if r['reused'] else 'this invocation'} |")
+             "| run | np | wall time (min) | dehulling step time (us) | sorghum % | millet % | run |",
+             "|---|---|---|---|---|---|---|"]
+    for label, np, r in (("with the fix", 1, r1), ("with the fix", 2, r2), ("LIGGGHTS alone", 2, bare)):
+        pct = (f"{r['pct_sorghum']:.3f} | {r['pct_millet']:.3f}" if label == "with the fix"
+               else "- | -")
+        lines.append(f"| {label} | {np} | {r['wall'] / 60:.1f} | {r['step_us']:.1f} | {pct} | "
+                     f"{'reused' if r['reused'] else 'this invocation'} |")
+    dt_deck, youngs = deck_default("dt"), deck_default("youngs")
+    steps = round(t / dt_deck)
+    need_us = 1e6 * (600 - (r2["wall"] - r2["loop"])) / steps   # set-up stages as they are
+    radius, density = preset_value("millet", "grain_radius"), preset_value("millet", "grain_density")
+    t_r = rayleigh_time(radius, density, youngs, preset_value("millet", "grain_poisson"))
     lines += ["", f"Speed-up np 2 / np 1 (dehulling loop): {r1['loop'] / r2['loop']:.2f}, whole run: "
               f"{r1['wall'] / r2['wall']:.2f} (target >= 1.7). Target: under 10 minutes at np 2 "
-              f"({'met' if r2['wall'] < 600 else 'not met'}: {r2['wall'] / 60:.1f} min)."]
-    return lines, [r1, r2]
+              f"({'met' if r2['wall'] < 600 else 'not met'}: {r2['wall'] / 60:.1f} min). "
+              f"LIGGGHTS alone takes {bare['wall'] / 60:.1f} min for the same {steps:,} steps (loop with "
+              f"the fix / alone {r2['loop'] / bare['loop']:.2f}, from runs made at different times, so "
+              "with the VM's drift in it; the overhead study measures the fix's cost side by side): "
+              "for 10 minutes in all, the "
+              f"{steps:,} steps would have to take {need_us:.0f} us each, "
+              f"{bare['step_us'] / need_us:.1f}x less than LIGGGHTS's own step on this machine"
+              + (f"; even the fastest np 2 step with the fix of the short runs above "
+                 f"({BEST_NP2_STEP['default']:.1f} us) makes {steps * BEST_NP2_STEP['default'] / 6e7:.0f} "
+                 "min of dehulling. " if "default" in BEST_NP2_STEP else ". ") +
+              "The time step cannot grow: "
+              f"dt = {dt_deck:g} s is already {dt_deck / t_r:.0%} of the Rayleigh time of millet "
+              f"({t_r * 1e6:.0f} us at the softened E = {youngs:g} Pa; DEM practice keeps dt at "
+              "10-20 % of it). "
+              "The wear acceleration below is the way to the 10 minutes."]
+    return lines, [r1, r2, bare]
 
 
 def study_acceleration(args, work):
@@ -493,8 +596,8 @@ def study_triangles(args, work):
 
 def study_stiffness(args, work):
     t = min(args.retention, 1.0)
-    soft = run_one("stiffness_soft", work, retention=t)
-    true = run_one("stiffness_true", work, retention=t, youngs=2.6e9, dt=1e-6)
+    soft = run_one("stiffness_soft", work, reuse=args.reuse, retention=t)
+    true = run_one("stiffness_true", work, reuse=args.reuse, retention=t, youngs=2.6e9, dt=1e-6)
     lines = ["## True stiffness",
              "",
              f"E = 2.6 GPa (G = 1 GPa, nu = 0.3) needs dt = 1e-6 s; the default is E = 2e7 Pa at "
@@ -578,8 +681,9 @@ def main(argv=None) -> int:
         done[study] = lines + [""]
         if study in ("growth", "triangles") and growth_plot(plot):
             done["figure"] = [f"![cost against grains and triangles]({plot.name})", ""]
+        listed = {line.split(":")[0] for line in commands}
         commands += [f"- {r['name']}: `{r['cmd']}` (loop {r['loop']:.2f} s, wall {r['wall']:.1f} s"
-                     f"{reused_text(r)})" for r in runs]
+                     f"{reused_text(r)})" for r in runs if f"- {r['name']}" not in listed]
         order = [s for s in STUDIES if s in done]
         if "figure" in done:        # the growth figure after the last growth table
             last = max(order.index(s) for s in ("growth", "triangles") if s in order)

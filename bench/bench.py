@@ -4,7 +4,7 @@ Runs decks/in.tadd and bench/in.bed in variants on this machine and writes bench
 from the run itself (machine, commands, raw times, ratios). Not a test: nothing here asserts
 a time.
 
-    build/venv/bin/python bench/bench.py                       # every study (about 1.5 h)
+    build/venv/bin/python bench/bench.py                       # every study (about 2 h)
     build/venv/bin/python bench/bench.py --only overhead,growth --repeat 3
 
 Step times are LIGGGHTS's own "Loop time" of the timed run (the dehulling of the TADD deck,

@@ -32,10 +32,13 @@ from tadd_post import deck, launch, readers   # build/venv has tadd-post (make v
 from tadd_post.errors import FileFormatError
 
 ROOT = Path(__file__).resolve().parents[1]
+SECTION_ORDER = ("speed", "overhead", "profile", "parallel", "whole", "acceleration", "growth",
+                 "triangles", "figure", "stiffness")   # of RESULTS.md; the growth figure after its tables
 LAUNCHER = launch.LAUNCHER
 TADD = "decks/in.tadd"
 BED = "bench/in.bed"
-STUDIES = ("overhead", "profile", "parallel", "whole", "acceleration", "growth", "triangles", "stiffness")
+STUDIES = ("speed", "overhead", "profile", "parallel", "whole", "acceleration", "growth", "triangles",
+           "stiffness")
 SORGHUM_RADIUS = deck.preset("sorghum")["grain_radius"]   # m; bench/in.bed uses the same grain
 TADD_TRIANGLES = 168 + 576 + 96   # disk, six cups, plate (meshes/README.md)
 
@@ -66,6 +69,16 @@ def get_parser() -> argparse.ArgumentParser:
                    help="grains of the single beds of the growth study (default 10000,100000)")
     p.add_argument("--parallel-repeat", type=int, default=4,
                    help="rounds of np 1 and np 2 runs in the parallel study (default 4)")
+    p.add_argument("--speed-time", type=float, default=20.0,
+                   help="dehulling time of the speed study's stiffness runs, s (default 20)")
+    p.add_argument("--speed-seeds", default="1,2,3",
+                   help="replicate seeds of the speed study's stiffness runs (default 1,2,3)")
+    p.add_argument("--speed-youngs", default="2e7,1e7,5e6,2e6",
+                   help="Young's moduli of the speed study, Pa, the first the reference; dt is "
+                        "scaled to the same fraction of the Rayleigh time (default 2e7,1e7,5e6,2e6)")
+    p.add_argument("--speed-whole-repeat", type=int, default=2,
+                   help="rounds of the whole experiment, reference then fast, in the speed study "
+                        "(default 2; 0 skips them)")
     p.add_argument("--reuse", action="store_true",
                    help="reuse a finished run found in --work under the same name and options "
                         "(for resuming long studies; the table says which runs were reused)")
@@ -592,6 +605,221 @@ def study_triangles(args, work):
     return lines, runs
 
 
+# --- speed settings (issue 16) ------------------------------------------------------------------
+
+def scaled_dt(youngs: float, ref_youngs: float, ref_dt: float) -> float:
+    """The time step at the same fraction of the Rayleigh time as ref_dt at ref_youngs (T_R goes
+    as 1/sqrt(E)), rounded down to 1 ms / n with n = 2^a 5^b: every output time is then a whole
+    number of steps and dt a short decimal."""
+    raw = ref_dt * math.sqrt(ref_youngs / youngs)
+    n = min(2 ** a * 5 ** b for a in range(12) for b in range(6) if 2 ** a * 5 ** b >= 1e-3 / raw * (1 - 1e-9))
+    return 1e-3 / n
+
+
+def e_label(youngs: float) -> str:
+    """2e7 for 2e+07: the short form used in run names."""
+    mantissa, exponent = f"{youngs:.6e}".split("e")
+    return f"{float(mantissa):g}e{int(exponent)}"
+
+
+def validation_numbers(out: Path) -> dict:
+    """Per grain, from a TADD run folder: % removed at the end and at 60 and 240 s of the
+    experiment (if reached), the removal rate after the first second (least squares, %/s),
+    grains within 0.1 mm of the disk and the bed's speed (means over the dehulling)."""
+    from tadd_post import runs as tadd_runs   # pandas: only the studies that read results need it
+    run = tadd_runs.Run(out)
+    pooled = run.removal_pooled()
+    disk = run.disk_counts()
+    numbers = {}
+    for grain, g in pooled.groupby("grain"):
+        t, pct = g["t_s"].to_numpy(float), g["pct_removed"].to_numpy(float)
+        late = t >= 1.0
+        slope = float(((t[late] - t[late].mean()) * (pct[late] - pct[late].mean())).sum()
+                      / ((t[late] - t[late].mean()) ** 2).sum()) if late.sum() >= 2 else float("nan")
+        row = {"end": float(pct[-1]), "t_end": float(t[-1]), "rate": slope}
+        for at in (60.0, 240.0):
+            hit = abs(t - at) < 1e-6
+            if hit.any():
+                row[f"at{at:g}"] = float(pct[hit][0])
+        d = disk[disk["grain"] == grain]
+        row["on_disk"] = float(d[d["quantity"] == "within_0.1mm"]["value"].mean())
+        row["bed_speed"] = float(d[d["quantity"] == "bed_speed_m_s"]["value"].mean())
+        numbers[grain] = row
+    return numbers
+
+
+def fed_numbers(out: Path) -> dict:
+    """What the wear law is fed in a TADD run: sliding contacts at the fix's updates and their
+    mean shear stress (means over the dehulling, sliding.txt), and the share of the removal by
+    grain-grain contacts at the end (wear_split.txt), where impacts count most."""
+    from tadd_post import runs as tadd_runs
+    run = tadd_runs.Run(out)
+    sliding = run.sliding()
+    split = run.wear_split()
+    last = split[split["t_s"] == split["t_s"].max()]
+    share = last.set_index("source")["share_pct"]
+    return {"sliding": float(sliding["sliding_contacts"].mean()),
+            "shear_mpa": float(sliding["shear_stress_pa"].mean()) / 1e6,
+            "grain_share": float(share.get("grain-grain", float("nan"))),
+            "wall_share": float(share.get("cup walls", float("nan")))}
+
+
+def mean_sd(values):
+    values = [v for v in values if not math.isnan(v)]
+    if not values:
+        return float("nan"), float("nan")
+    return statistics.mean(values), (statistics.stdev(values) if len(values) > 1 else 0.0)
+
+
+def study_speed(args, work):
+    """Each speed lever alone and all together against the reference (-var speed reference):
+    the stiffness series with replicate seeds (np 1, two at a time), short timed runs of each
+    lever at np 2, and the paper's whole experiment at np 2, reference and fast in turn."""
+    reference = deck.speed_preset("reference", ROOT / TADD)
+    fast = {k: deck.defaults(ROOT / TADD)[k] for k in reference}
+    ref_e, ref_dt = float(reference["youngs"]), float(reference["dt"])
+    moduli = [float(x) for x in args.speed_youngs.split(",")]
+    seeds = [int(x) for x in args.speed_seeds.split(",")]
+    T = args.speed_time
+    # 1. the stiffness: E with dt scaled, replicate seeds, np 1 side by side
+    series = {}
+    for seed in seeds:
+        for i in range(0, len(moduli), 2):
+            pair = [Run(f"speed_E{e_label(e)}_s{seed}", work, reuse=args.reuse, retention=T, seed=seed,
+                        speed="reference", youngs=f"{e:g}", dt=f"{scaled_dt(e, ref_e, ref_dt):g}")
+                    for e in moduli[i:i + 2]]
+            done = side_by_side(*pair) if len(pair) == 2 else (pair[0].start().finish(),)
+            for e, r in zip(moduli[i:i + 2], done):
+                r["numbers"] = validation_numbers(r["out"])
+                r["fed"] = fed_numbers(r["out"])
+                series.setdefault(e, []).append(r)
+    grains = sorted(series[moduli[0]][0]["numbers"])
+    lines = ["## Speed settings",
+             "",
+             "What `-var speed fast` (the default) changes against `-var speed reference` (the deck "
+             f"before: {', '.join(f'{k} {v}' for k, v in reference.items())}), each lever measured "
+             f"alone and all together. Fast: {', '.join(f'{k} {v}' for k, v in fast.items())}.",
+             "",
+             f"### Stiffness and time step ({T:g} s of dehulling, seeds {args.speed_seeds}, np 1)",
+             "",
+             "Young's modulus softened further, dt scaled to the same fraction of the Rayleigh time "
+             "(T_R goes as 1/sqrt(E); dt rounded down to 1 ms / 2^a 5^b). Each seed's value is the "
+             "mean of its three cups; mean +- sd over the seeds. Rate: least squares over 1 s to the "
+             "end. Grains on the disk: within 0.1 mm (validation/flow/README.md). Cost: wall time of "
+             "the dehulling loop per simulated second, two runs at once (one per core).",
+             "",
+             "| E (Pa) | dt (s) | dt / T_R millet | " + " | ".join(
+                 f"{g} rate (%/s) | {g} on disk | {g} bed speed (m/s)" for g in grains)
+             + " | s per simulated s | speed-up |",
+             "|---|---|---|" + "---|---|---|" * len(grains) + "---|---|"]
+    radius, density = preset_value("millet", "grain_radius"), preset_value("millet", "grain_density")
+    poisson = preset_value("millet", "grain_poisson")
+    ref_cost = statistics.mean(r["s_per_sim_s"] for r in series[moduli[0]])
+    verdicts = []
+    for e in moduli:
+        rs = series[e]
+        d = scaled_dt(e, ref_e, ref_dt)
+        cells = []
+        for g in grains:
+            rate = mean_sd([r["numbers"][g]["rate"] for r in rs])
+            disk = mean_sd([r["numbers"][g]["on_disk"] for r in rs])
+            speed = mean_sd([r["numbers"][g]["bed_speed"] for r in rs])
+            cells.append(f"{rate[0]:.5f} +- {rate[1]:.5f} | {disk[0]:.1f} +- {disk[1]:.1f} | "
+                         f"{speed[0]:.3f} +- {speed[1]:.3f}")
+        cost = statistics.mean(r["s_per_sim_s"] for r in rs)
+        lines.append(f"| {e:g} | {d:g} | {d / rayleigh_time(radius, density, e, poisson):.2f} | "
+                     + " | ".join(cells) + f" | {cost:.2f} | {ref_cost / cost:.2f} |")
+        # against the reference: within 0.1 pp at 60 s and within the seeds' spread
+        ok = True
+        notes = []
+        for g in grains:
+            ref_rate = mean_sd([r["numbers"][g]["rate"] for r in series[moduli[0]]])
+            rate = mean_sd([r["numbers"][g]["rate"] for r in rs])
+            ref_disk = mean_sd([r["numbers"][g]["on_disk"] for r in series[moduli[0]]])
+            disk = mean_sd([r["numbers"][g]["on_disk"] for r in rs])
+            d60 = 60 * (rate[0] - ref_rate[0])
+            spread = 2 * math.hypot(ref_disk[1], disk[1]) / math.sqrt(len(rs))
+            within = abs(d60) <= 0.1 and abs(disk[0] - ref_disk[0]) <= max(spread, 1.0)
+            ok &= within
+            ref_speed = mean_sd([r["numbers"][g]["bed_speed"] for r in series[moduli[0]]])[0]
+            speed = mean_sd([r["numbers"][g]["bed_speed"] for r in rs])[0]
+            notes.append(f"{g} {d60:+.3f} pp at 60 s, {disk[0] - ref_disk[0]:+.1f} grains on the disk, "
+                         f"bed speed {100 * (speed / ref_speed - 1):+.0f} %")
+        verdicts.append((e, ok, "; ".join(notes)))
+    lines += ["", "What the wear law is fed (it keeps the true modulus of rigidity; only the forces and "
+              "the contacts come from the softened dynamics): sliding contacts at the fix's updates, "
+              "their mean shear stress |F_t| / (pi a^2), and the share of the removal by grain-grain "
+              "contacts (impacts) and by the cup walls; mean +- sd over the seeds.", "",
+              "| E (Pa) | sliding contacts | mean shear stress (MPa) | grain-grain share (%) | "
+              "cup walls share (%) |", "|---|---|---|---|---|"]
+    for e in moduli:
+        cells = [mean_sd([r["fed"][k] for r in series[e]]) for k in ("sliding", "shear_mpa", "grain_share", "wall_share")]
+        lines.append(f"| {e:g} | " + " | ".join(f"{m:.{p}f} +- {sd:.{p}f}" for (m, sd), p in zip(cells, (1, 3, 2, 2))) + " |")
+    lines += ["", "Against the reference. Holds: the removal within 0.1 pp at 60 s (rate difference x "
+              "60 s; the accuracy asked of a prediction) and the grains on the disk within one grain "
+              "or twice the standard error of the difference over the seeds, whichever is larger (the "
+              "flow study's settings move the count by +-1 grain: validation/flow/README.md). The bed's "
+              "speed is given, not judged: every softening slows it by more than the seeds' spread.", ""]
+    for e, ok, note in verdicts[1:]:
+        lines.append(f"- E = {e:g} Pa: {note}: {'holds' if ok else 'does not hold'}")
+    # 2. each lever alone, short timed runs at np 2 (one after the other, twice)
+    levers = [("reference", {"speed": "reference"}),
+              ("stiffness", {"speed": "reference", "youngs": fast["youngs"], "dt": fast["dt"]}),
+              ("plate", {"speed": "reference", "plate": fast["plate"]}),
+              ("cut", {"speed": "reference", "cut_x": fast["cut_x"]}),
+              ("fast", {"speed": "fast"})]
+    timed = {name: [] for name, _ in levers}
+    for rep in range(args.repeat):
+        for name, extra in levers:
+            timed[name].append(run_one(f"speed_lever_{name}_{rep}", work, np=2, reuse=args.reuse,
+                                       retention=args.retention, **extra))
+    lines += ["", f"### Each lever alone ({args.retention:g} s of dehulling, np 2, one after the other, "
+              f"{args.repeat} rounds)", "",
+              "| lever | settings | s per simulated s | grains per process (largest, mean) | "
+              "speed-up against the reference of the same round |",
+              "|---|---|---|---|---|"]
+    for name, extra in levers:
+        rs = timed[name]
+        ups = [ref["s_per_sim_s"] / r["s_per_sim_s"] for ref, r in zip(timed["reference"], rs)]
+        split = rs[-1]
+        lines.append(f"| {name} | {' '.join(f'{k} {v}' for k, v in extra.items())} | "
+                     f"{', '.join(format(r['s_per_sim_s'], '.2f') for r in rs)} | "
+                     f"{split.get('nlocal_max', float('nan')):g}, {split.get('nlocal_ave', float('nan')):g} | "
+                     f"{ratio_text(ups)} (median {statistics.median(ups):.2f}) |")
+    all_runs = [r for rs in series.values() for r in rs] + [r for rs in timed.values() for r in rs]
+    # 3. the paper's whole experiment at np 2: reference and fast in turn, and fast at wear_speedup 4
+    if args.speed_whole_repeat > 0:
+        whole = {"reference": [], "fast": []}
+        for rep in range(args.speed_whole_repeat):
+            for name in ("reference", "fast"):
+                whole[name].append(run_one(f"speed_whole_{name}_{rep}", work, np=2, reuse=args.reuse,
+                                           retention=240, speed=name))
+        accel = run_one("speed_whole_fast_x4", work, np=2, reuse=args.reuse, retention=60,
+                        speed="fast", wear_speedup=4)
+        lines += ["", "### The paper's whole experiment: 6 cups, 240 s, np 2", "",
+                  "Reference and fast one after the other, "
+                  f"{args.speed_whole_repeat} round(s), and fast with `-var wear_speedup 4 -var retention 60`. "
+                  "Wall time is the whole run (set-up stages included).", "",
+                  "| run | round | wall time (min) | sorghum % at 60 s | at 240 s | millet % at 60 s | "
+                  "at 240 s | sorghum on disk | millet on disk |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for name, rs in list(whole.items()) + [("fast, wear_speedup 4", [accel])]:
+            for rep, r in enumerate(rs):
+                n = validation_numbers(r["out"])
+                cells = " | ".join(f"{n[g].get('at60', float('nan')):.3f} | {n[g].get('at240', float('nan')):.3f}"
+                                   for g in ("sorghum", "millet"))
+                lines.append(f"| {name} | {rep + 1} | {r['wall'] / 60:.1f} | {cells} | "
+                             f"{n['sorghum']['on_disk']:.1f} | {n['millet']['on_disk']:.1f} |")
+        ups = [a["wall"] / b["wall"] for a, b in zip(whole["reference"], whole["fast"])]
+        best = min(r["wall"] for r in whole["fast"]) / 60
+        lines += ["", f"Fast against the reference, whole run: {ratio_text(ups)} (target >= 2.5x); "
+                  f"fast 240 s at np 2: {best:.1f} min (target <= 10 min: "
+                  f"{'met' if best <= 10 else 'not met'}); at wear_speedup 4: {accel['wall'] / 60:.1f} min "
+                  f"(target < 3 min: {'met' if accel['wall'] < 180 else 'not met'})."]
+        all_runs += [r for rs in whole.values() for r in rs] + [accel]
+    return lines, all_runs
+
+
 def study_stiffness(args, work):
     t = min(args.retention, 1.0)
     soft = run_one("stiffness_soft", work, reuse=args.reuse, retention=t)
@@ -661,6 +889,31 @@ def machine_lines():
             f"- command: `{' '.join(sys.argv)}`"]
 
 
+def earlier_sections(path: Path):
+    """The sections of an earlier RESULTS.md, by study (``<!-- study: NAME -->`` before each),
+    its run list, and the date and command it was made with: a study not run again keeps its
+    section. Kept sections lose their earlier 'kept' note (it is written anew)."""
+    if not path.exists():
+        return {}, [], ""
+    sections, current, skip_blank = {}, None, False
+    text = path.read_text()
+    made = re.findall(r"^- (date|command): (.*)$", text.split("<!-- study:")[0], re.M)
+    for line in text.splitlines():
+        m = re.match(r"^<!-- study: (\w+) -->$", line)
+        if m:
+            current = m.group(1)
+            sections[current] = []
+        elif line.startswith("*Kept from an earlier invocation"):
+            skip_blank = True             # the note and its blank line are written anew
+        elif current is not None and not (skip_blank and line == ""):
+            sections[current].append(line)
+            skip_blank = False
+        else:
+            skip_blank = False
+    runs = [l for l in sections.pop("runs", []) if l.startswith("- ")]
+    return sections, runs, ", ".join(v for _, v in made)
+
+
 def main(argv=None) -> int:
     args = get_parser().parse_args(argv)
     studies = [s.strip() for s in args.only.split(",") if s.strip()]
@@ -672,6 +925,7 @@ def main(argv=None) -> int:
     args.work.mkdir(parents=True, exist_ok=True)
     header = ["# Benchmark results", "", "Written by `bench/bench.py` from the runs it made; "
               "re-run with `make bench`.", ""] + machine_lines() + [""]
+    kept, kept_runs, kept_from = earlier_sections(args.output)
     done, commands = {}, []
     plot = args.output.with_name("growth.png")
     for study in studies:           # in the order asked for; written in the order of STUDIES
@@ -682,12 +936,18 @@ def main(argv=None) -> int:
         listed = {line.split(":")[0] for line in commands}
         commands += [f"- {r['name']}: `{r['cmd']}` (loop {r['loop']:.2f} s, wall {r['wall']:.1f} s"
                      f"{reused_text(r)})" for r in runs if f"- {r['name']}" not in listed]
-        order = [s for s in STUDIES if s in done]
-        if "figure" in done:        # the growth figure after the last growth table
-            last = max(order.index(s) for s in ("growth", "triangles") if s in order)
-            order.insert(last + 1, "figure")
-        sections = [l for s in order for l in done[s]]
-        args.output.write_text("\n".join(header + sections + ["## Runs", ""] + commands) + "\n")
+        sections = []
+        for s in SECTION_ORDER:
+            if s in done:
+                sections += [f"<!-- study: {s} -->"] + done[s]
+            elif s in kept and not (s == "figure" and ("growth" in done or "triangles" in done)):
+                # a study not run this time keeps its section, saying so
+                sections += [f"<!-- study: {s} -->", kept[s][0], "",
+                             f"*Kept from an earlier invocation ({kept_from}); not rerun by this one.*"] + kept[s][1:]
+        listed = {line.split(":")[0] for line in commands}
+        old = [l for l in kept_runs if l.split(":")[0] not in listed]
+        args.output.write_text("\n".join(header + sections + ["<!-- study: runs -->", "## Runs", ""]
+                                         + commands + old) + "\n")
         print(f"[bench] {study} done; {args.output} updated", flush=True)
     return 0
 

@@ -102,6 +102,7 @@ def calibrate(runs: Sequence[Run], experiments: ExperimentData,
     runs = list(runs)
     if not runs:
         raise CalibrationError("no run given")
+    sample_model(runs)
     pts = calibration_points(runs, experiments, grain, series_s)
     s = fit_scale(pts["k"], pts["exp_pct"])
     pts["predicted"] = pts["k"] * s
@@ -271,10 +272,32 @@ def write_include(res: CalibrationResult, path: Optional[os.PathLike] = None,
     body += [f"# {line}" for line in summary_lines(res)]
     body += ["# not fitted (one series fixes one scale): no seed coat, the wear law's rate "
              "throughout",
-             "variable hull_preset index 0", "variable endosperm index 1",
-             f"variable wear_scale index {res.scale:.6g}", ""]
+             "variable hull_preset index 0", "variable endosperm index 1"]
+    body += sample_lines(sample_model(res.runs))
+    body += [f"variable wear_scale index {res.scale:.6g}", ""]
     path.write_text("\n".join(body))
     return path
+
+
+def sample_model(runs: Sequence[Run]) -> int:
+    """The kernel-size model the runs were made with (run_info size_spread: 0 one size, 1 the
+    presets' spread): a calibration holds for that sample, so it is written with it, and runs
+    that differ in it cannot be fitted together."""
+    values = {}
+    for run in runs:
+        values.setdefault(int(_run_float(run, "size_spread", 0.0)), []).append(_relative(run.run_dir))
+    if len(values) > 1:
+        raise CalibrationError("the runs were made with different samples (size_spread "
+                               + "; ".join(f"{v}: {', '.join(r)}" for v, r in sorted(values.items()))
+                               + "): a calibration is fitted on one sample model")
+    return next(iter(values)) if values else 0
+
+
+def sample_lines(spread: int) -> List[str]:
+    return [f"# size_spread {spread}: " + ("each cup's sample spreads in kernel mass as its "
+                                           "preset says (grain_mass_cv)" if spread else
+                                           "every grain of a cup the preset's size"),
+            f"variable size_spread index {spread}"]
 
 
 def read_include_scale(path) -> float:
@@ -593,6 +616,7 @@ def calibrate_parameters(runs: Sequence[Run], experiments: ExperimentData,
     runs = list(runs)
     if not runs:
         raise CalibrationError("no run given")
+    sample_model(runs)
     free = list(dict.fromkeys(free))
     unknown = [n for n in free if n not in PARAMETERS]
     if unknown or not free:
@@ -756,7 +780,8 @@ def write_multi_include(res: MultiCalibration, path: Optional[os.PathLike] = Non
     body += [f"# hull_preset {coat}: " + ("each grain's seed coat from its preset (the hull "
                                           "fractions above)" if coat else "no seed coat"),
              f"variable hull_preset index {coat}",
-             f"variable endosperm index {e:.6g}",
-             f"variable wear_scale index {res.params['wear_scale']:.6g}", ""]
+             f"variable endosperm index {e:.6g}"]
+    body += sample_lines(sample_model(res.runs))
+    body += [f"variable wear_scale index {res.params['wear_scale']:.6g}", ""]
     path.write_text("\n".join(body))
     return path

@@ -18,7 +18,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Union
+from typing import Dict, List, Mapping, Optional, Union
 
 from .errors import FileFormatError, MissingFileError, TaddPostError
 
@@ -38,7 +38,7 @@ POOLED_GRAINS = ("sorghum", "millet")
 #: the keys decks/in.tadd writes to run_info.txt (decks/lib/run_info.in), in its order
 RUN_INFO_KEYS = tuple([f"cup{k}" for k in range(1, N_CUPS + 1)]
                       + [f"grains_cup{k}" for k in range(1, N_CUPS + 1)]
-                      + ["rpm", "retention", "scale", "wear_speedup", "dt", "disk_friction",
+                      + ["speed", "plate", "cut_x", "rpm", "retention", "scale", "wear_speedup", "dt", "disk_friction",
                          "wall_friction", "rolling_friction", "rolling_mu", "damping_reading",
                          "shear_modulus", "hull", "hull_preset"]
                       + [f"hull_cup{k}" for k in range(1, N_CUPS + 1)]
@@ -163,6 +163,29 @@ def defaults(deck: PathLike = DECK, geometry_file: PathLike = GEOMETRY) -> Dict[
                 raise DeckError(f"{deck}: the default of {name} is {value}, which "
                                 f"{geometry_file} does not define")
             out[name] = geo[ref.group(1)]
+    return out
+
+
+def speed_preset(name: str, deck: PathLike = DECK) -> Dict[str, str]:
+    """The defaults ``-var speed NAME`` sets: the ``variable NAME index VALUE`` lines of the
+    deck's ``lib/speed_NAME.in`` (empty for ``fast``, whose values are the deck's own)."""
+    path = Path(deck).parent / "lib" / f"speed_{name}.in"
+    if not path.is_file():
+        known = sorted(f.stem[len("speed_"):] for f in path.parent.glob("speed_*.in"))
+        raise DeckError(f"-var speed {name}: no preset {path}; known: {', '.join(known) or 'none'}")
+    out: Dict[str, str] = {}
+    for line in _read(path, "speed preset").splitlines():
+        m = _INDEX.match(line)
+        if m:
+            out.setdefault(m.group(1), m.group(2))
+    return out
+
+
+def effective_defaults(variables: Mapping[str, str], deck: PathLike = DECK) -> Dict[str, str]:
+    """The defaults a run with these ``-var`` values gets: the deck's, with those of its speed
+    preset (``-var speed``) in place where the preset sets them."""
+    out = defaults(deck)
+    out.update(speed_preset(variables.get("speed", out.get("speed", "fast")), deck))
     return out
 
 

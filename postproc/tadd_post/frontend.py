@@ -246,11 +246,15 @@ class Progress:
                 f"wall {_fmt_wall(self.clock() - self.t0)}  {eta_text}")
 
 
-def plan_of(options: Mapping[str, "deck.Option"], variables: Mapping[str, str]) -> Dict[str, float]:
-    """The numbers the progress needs, from the options' defaults and the values given."""
+def plan_of(options: Mapping[str, "deck.Option"], variables: Mapping[str, str],
+            deck_path: Path = deck.DECK) -> Dict[str, float]:
+    """The numbers the progress needs, from the options' defaults (those of the speed preset
+    asked for, e.g. its time step) and the values given."""
+    preset = deck.speed_preset(variables["speed"], deck_path) if "speed" in variables else {}
     out = {}
     for key in ("dt", "spinup", "retention", "min_consolidation", "wear_speedup"):
-        text = variables.get(key, options[key].default if key in options else "1")
+        default = preset.get(key, options[key].default if key in options else "1")
+        text = variables.get(key, default)
         try:
             out[key] = float(text)
         except ValueError:
@@ -291,7 +295,7 @@ def run(variables: Mapping[str, str], out: Optional[Path] = None, name: str = "t
     deck_path = Path(deck_path).resolve()
     options = deck.options(deck_path)
     check_names(variables, options, deck_path)
-    plan = plan_of(options, variables)
+    plan = plan_of(options, variables, deck_path)
     variables = dict(variables)
     for key in ("deck_dir", "mesh_dir"):  # the deck runs in the source tree: paths made absolute
         if key in variables and not os.path.isabs(variables[key]):

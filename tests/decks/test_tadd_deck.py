@@ -79,7 +79,8 @@ def test_wear_per_time_uses_each_grains_own_time_step(tadd):
     removal shrinks a grain by another ulp and changes which contacts slide; at wear_scale 1e-6
     the shrinking stays below the radius's ulp, so runs that remove the same from a cup follow
     the same trajectory; the cups do not interact.)"""
-    cups = dict(QUICK, cup2="empty", cup3="empty", cup5="empty", cup6="empty", wear_scale=1e-6)
+    cups = dict(QUICK, cup2="empty", cup3="empty", cup5="empty", cup6="empty", wear_scale=1e-6,
+                dt=1e-5)
     per_time = tadd("per_time", wear_per="time", **cups)
     per_step = tadd("per_step", wear_per="step", **cups)
     per_step_millet = tadd("per_step_millet", wear_per="step", **dict(cups, wear_scale=1e-6 * 1e-5 / 4.5e-6))
@@ -99,7 +100,8 @@ def test_no_grinding_before_the_clock_while_waiting_for_a_round_time(tadd):
     against the 4 ms spin-up of these runs: at 0.04 %/s x 8 that is 0.008 % more, 20 times the
     spin-up's 0.0004 %. The removal at the clock's start must not depend on the output interval
     beyond what the short consolidation of these runs leaves moving (measured: 2.7 times)."""
-    cups = dict(QUICK, cup2="empty", cup3="empty", cup5="empty", cup6="empty", spinup=0.004, wear_speedup=8)
+    cups = dict(QUICK, cup2="empty", cup3="empty", cup5="empty", cup6="empty", spinup=0.004, wear_speedup=8,
+                dt=1e-5)
     short = tadd("pad_short", **dict(cups, output_every=0.001, retention=0.002))
     long_ = tadd("pad_long", **dict(cups, output_every=0.025, retention=0.025))
     start = {}
@@ -231,6 +233,9 @@ def test_still_disk_removes_nothing(blank):
     ({"wear_speedup": 0.5}, "wear_speedup"),
     ({"cup_gap": 0.001}, "cup_gap"),                  # not the meshes' gap
     ({"cup_circle_radius": 0.09}, "cup_circle_radius"),
+    ({"speed": "turbo"}, "speed"),
+    ({"plate": "glass"}, "plate"),
+    ({"cut_x": 0.5}, "cut_x"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

@@ -55,7 +55,9 @@ def test_a_finished_run_is_never_clobbered(tadd, tmp_path):
     replaced = tadd("kept", overwrite=1, **dict(QUICK, dump_every=0.005))
     assert not stale.exists() and mine.exists()
     steps = sorted(int(p.stem.split("_")[1]) for p in (replaced.out / "dump").glob("grains_*.txt"))
-    every = round(0.005 / 1e-5)
+    dt = float(dict(l.split(None, 1) for l in replaced.file("run_info.txt").splitlines()
+                    if l and not l.startswith("#"))["dt"])
+    every = round(0.005 / dt)
     assert steps and all(s % every == 0 for s in steps)
     assert "dump_every 0.005" in replaced.file("run_info.txt")
     assert replaced.file("stages.txt").count("generation") == 1

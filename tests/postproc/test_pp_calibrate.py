@@ -116,9 +116,12 @@ def test_include_file_and_cli(tmp_path, capsys):
     assert rc == 0
     text = out.read_text()
     lines = [l for l in text.splitlines() if l.strip()]
-    assert all(l.startswith("#") for l in lines[:-3])
-    # the one-scale fit holds the other calibrated options of the deck at no seed coat
-    assert lines[-3:-1] == ["variable hull_preset index 0", "variable endosperm index 1"]
+    variables = [l for l in lines if not l.startswith("#")]
+    assert lines[0].startswith("#") and lines[-1] == variables[-1]   # provenance first
+    # the one-scale fit holds the other calibrated options of the deck at no seed coat, and
+    # the sample model of its runs (one size: run_info without size_spread)
+    assert variables[:-1] == ["variable hull_preset index 0", "variable endosperm index 1",
+                              "variable size_spread index 0"]
     m = re.fullmatch(r"variable wear_scale index (\S+)", lines[-1])
     assert m and float(m.group(1)) == pytest.approx(S_TRUE, rel=1e-5)
     assert cal.read_include_scale(out) == float(m.group(1))

@@ -173,3 +173,25 @@ def test_a_target_of_one_kind_of_point(tmp_path):
     assert res.params["endosperm"] == pytest.approx(0.5, rel=1e-2)
     assert set(res.points["kind"]) == {"fit", "measured"}
     assert len(res.points[res.points["series_s"] == 240]) == 3   # one time, three sorghum cups
+
+
+def _with_size_spread(run, spread):
+    info = run.run_dir / "run_info.txt"
+    lines = [l for l in info.read_text().splitlines() if not l.startswith("size_spread ")]
+    info.write_text("\n".join(lines + [f"size_spread {spread}"]) + "\n")
+    return Run(run.run_dir)
+
+
+def test_the_calibration_carries_its_sample_and_refuses_mixed_samples(tmp_path, capsys):
+    exp = _experiment(tmp_path)
+    spread = _with_size_spread(_run(tmp_path, "spread"), 1)
+    res = cal.calibrate_parameters([spread], exp, targets=[("sorghum", 60.0, None), ("sorghum", 240.0, None)],
+                                   free=["wear_scale", "endosperm"])
+    out = cal.write_multi_include(res, tmp_path / "calibration.in")
+    variables = [l for l in out.read_text().splitlines() if l.startswith("variable")]
+    assert "variable size_spread index 1" in variables
+    # a run of another sample beside it: refused, naming both
+    one_size = _with_size_spread(_run(tmp_path, "one_size", seed=2), 0)
+    with pytest.raises(CalibrationError, match=r"different samples \(size_spread 0: .*one_size; 1: .*spread\)"):
+        cal.calibrate_parameters([spread, one_size], exp, targets=[("sorghum", 60.0, None)],
+                                 free=["wear_scale"])

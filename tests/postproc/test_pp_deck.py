@@ -31,15 +31,28 @@ def test_every_option_of_the_deck_is_documented_with_its_true_default():
     assert {"k", "grain"} <= loops and not loops & set(opts)
     assert [f"cup{k}" for k in range(1, 7)] == list(opts)[:6]
     # the [default] written in the deck's head is the default the deck really has
-    skip = {f"cup{k}" for k in range(1, 7)} | {"wear_scale", "hull_preset", "endosperm", "cup_circle_radius", "cup_gap",
+    skip = {f"cup{k}" for k in range(1, 7)} | {"wear_scale", "hull_preset", "endosperm", "size_spread", "cup_circle_radius", "cup_gap",
                                                "cup_radius", "cup_height"}
+    reference = deck.speed_preset("reference", DECK)
     for name, o in opts.items():
-        if name not in skip:
+        if name in skip:
+            continue
+        if name in reference:   # a setting of the speed presets: [fast X, reference Y]
+            m = re.fullmatch(r"fast (\S+), reference (\S+)", o.documented_default)
+            assert m, (name, o.documented_default)
+            assert _number_or_word(m.group(1)) == _number_or_word(o.default), name
+            assert _number_or_word(m.group(2)) == _number_or_word(reference[name]), name
+        else:
             assert _number_or_word(o.documented_default) == _number_or_word(o.default), name
+    assert set(reference) == {"dt", "youngs", "plate", "cut_x"}
+    assert deck.effective_defaults({"speed": "reference"}, DECK)["dt"] == reference["dt"]
+    assert deck.effective_defaults({}, DECK)["dt"] == opts["dt"].default
+    with pytest.raises(deck.DeckError, match="-var speed turbo: no preset .*known: fast, reference"):
+        deck.speed_preset("turbo", DECK)
     assert opts["rpm"].default == "1500" and "rev/min" in opts["rpm"].doc
     assert opts["wear_scale"].source == "calibration.in"
     assert opts["wear_scale"].documented_default == "decks/calibration.in"
-    for name in ("hull_preset", "endosperm"):
+    for name in ("hull_preset", "endosperm", "size_spread"):
         assert opts[name].source == "calibration.in"
         assert opts[name].documented_default == "decks/calibration.in"
     # the geometry's defaults are the meshes' (meshes/geometry.in)

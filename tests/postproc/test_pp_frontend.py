@@ -142,3 +142,16 @@ def test_no_eta_from_a_step_or_two():
     clock.now = 0.01
     p.feed(_row(1, 1e-5, 9, 0, 0))
     assert p.steps_per_second() is None and p.eta() is None and "ETA -" in p.line()
+
+
+def test_the_plan_takes_the_time_step_of_the_speed_preset_asked_for():
+    # the progress counts steps: with -var speed reference the run has the reference's dt
+    options = deck.options()
+    reference = deck.speed_preset("reference")
+    assert frontend.plan_of(options, {})["dt"] == float(options["dt"].default)
+    assert frontend.plan_of(options, {"speed": "reference"})["dt"] == float(reference["dt"])
+    assert float(reference["dt"]) != float(options["dt"].default)
+    # a -var dt beats the preset
+    assert frontend.plan_of(options, {"speed": "reference", "dt": "3e-6"})["dt"] == 3e-6
+    with pytest.raises(deck.DeckError, match="speed turbo"):
+        frontend.plan_of(options, {"speed": "turbo"})

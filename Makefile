@@ -117,7 +117,7 @@ validate: build meshes $(BUILD)/.venv
 	mkdir -p $(VALIDATE_DIR) && date +%s > $(VALIDATE_DIR)/started_at
 	$(foreach s,$(VALIDATE_SEEDS),$(VALIDATE_TADD) -var out $(VALIDATE_DIR)/short_s$(s) -var seed $(s) -var retention $(VALIDATE_SHORT) $(RUN_VARS)$(newline))
 	$(foreach s,$(VALIDATE_SEEDS),$(VALIDATE_TADD) -var out $(VALIDATE_DIR)/long_s$(s) -var seed $(s) -var retention $(VALIDATE_LONG_RUN) -var wear_speedup $(VALIDATE_SPEEDUP) $(RUN_VARS)$(newline))
-	$(VENV)/bin/tadd-post validate-report $(foreach s,$(VALIDATE_SEEDS),$(VALIDATE_DIR)/short_s$(s)) $(foreach s,$(VALIDATE_SEEDS),$(VALIDATE_DIR)/long_s$(s)) --output $(VALIDATE_REPORT) --started-at $$(cat $(VALIDATE_DIR)/started_at)$(if $(VALIDATE_NOTE), --note "$(VALIDATE_NOTE)")
+	$(VENV)/bin/tadd-post validate-report $(foreach s,$(VALIDATE_SEEDS),$(VALIDATE_DIR)/short_s$(s)) $(foreach s,$(VALIDATE_SEEDS),$(VALIDATE_DIR)/long_s$(s)) --output $(VALIDATE_REPORT) --started-at $$(cat $(VALIDATE_DIR)/started_at) --findings validation/FINDINGS.md$(if $(VALIDATE_NOTE), --note "$(VALIDATE_NOTE)")
 
 # make sweep: the default study of sweeps/default.toml (modulus of rigidity, disk speed, disk
 # friction; sorghum and millet; 2 s retention, coarse grid), then its report. Resumes if interrupted.

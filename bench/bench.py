@@ -616,6 +616,26 @@ def scaled_dt(youngs: float, ref_youngs: float, ref_dt: float) -> float:
     return 1e-3 / n
 
 
+def coarse_cup_meshes(work: Path, segments: int = 12, rows: int = 1) -> Path:
+    """The deck's meshes with coarser cups (segments x rows x 2 triangles a cup, 96 in the
+    deck's), the disk, the plate and geometry.in copied from build/meshes."""
+    folder = work / f"meshes_cups{segments}x{rows}"
+    folder.mkdir(parents=True, exist_ok=True)
+    built = ROOT / "build" / "meshes"
+    for name in ("disk.stl", "plate.stl", "geometry.in"):
+        shutil.copyfile(built / name, folder / name)
+    flags = (built / "cups.flags").read_text().split()
+    for name, value in (("cup_segments", segments), ("cup_rows", rows)):
+        flags[flags.index(name) + 1] = str(value)
+    target = folder / "cups.stl"
+    proc = subprocess.run(["gmsh", "-2", "-format", "stl", "-v", "1"] + flags
+                          + [str(ROOT / "meshes" / "cups.geo"), "-o", str(target)],
+                          capture_output=True, text=True)
+    if proc.returncode != 0 or not target.exists():
+        raise BenchError(f"gmsh failed on cups.geo: {proc.stdout[-500:]}{proc.stderr[-500:]}")
+    return folder
+
+
 def e_label(youngs: float) -> str:
     """2e7 for 2e+07: the short form used in run names."""
     mantissa, exponent = f"{youngs:.6e}".split("e")
@@ -767,6 +787,8 @@ def study_speed(args, work):
               ("stiffness", {"speed": "reference", "youngs": fast["youngs"], "dt": fast["dt"]}),
               ("plate", {"speed": "reference", "plate": fast["plate"]}),
               ("cut", {"speed": "reference", "cut_x": fast["cut_x"]}),
+              ("coarse_cups", {"speed": "reference",
+                               "mesh_dir": str(coarse_cup_meshes(work).relative_to(ROOT))}),
               ("fast", {"speed": "fast"})]
     timed = {name: [] for name, _ in levers}
     for rep in range(args.repeat):

@@ -75,5 +75,8 @@ def test_tiny_validate_runs_through_to_the_report(tmp_path):
     assert "not reached by the runs" in rows[("% removed at 45 s", "sorghum", "60 s")]
     assert "| fitted |" in rows[("% removed at 30 s", "sorghum", "60 s")]
     assert "| predicted |" in rows[("% removed at 30 s", "millet", "60 s")]
-    assert "| predicted |" in rows[("% removed at 240 s", "sorghum", "240 s")]
+    # sorghum at 240 s is fitted when the committed calibration was fitted to it
+    fitted_240 = "sorghum:240" in (ROOT / "decks" / "calibration.in").read_text().split("fitted_series:")[1].split("\n")[0]
+    assert ("| fitted |" if fitted_240 else "| predicted |") in rows[("% removed at 240 s", "sorghum", "240 s")]
+    assert "## What the studies found (`" in text
     assert (tmp_path / "removal_sorghum.png").is_file()

@@ -27,7 +27,7 @@ from scipy import stats
 
 from . import analysis
 from .calibrate import experiment_uncertainty
-from .errors import AnalysisError, FileFormatError, TaddPostError
+from .errors import AnalysisError, FileFormatError, MissingFileError, TaddPostError
 from .experiments import ExperimentData
 from .report import fmt, md_table
 from .runs import Run, check_replicates, pooled_removal
@@ -387,8 +387,11 @@ def _run_lines(groups: Groups, base: Path) -> List[str]:
 
 def write_report(runs: Sequence[Run], experiments: ExperimentData, output: os.PathLike,
                  calibration: os.PathLike, elapsed_s: Optional[float] = None,
-                 note: str = "") -> Path:
-    """Write the report (markdown) and its plots beside it."""
+                 note: str = "", findings: Optional[os.PathLike] = None) -> Path:
+    """Write the report (markdown) and its plots beside it; ``findings``, a markdown file of
+    what the studies found (why a target is missed), goes at its end under its own heading."""
+    if findings is not None and not Path(findings).is_file():
+        raise MissingFileError(findings, "findings file (--findings)")
     output = Path(output)
     base = output.parent
     base.mkdir(parents=True, exist_ok=True)
@@ -456,5 +459,8 @@ def write_report(runs: Sequence[Run], experiments: ExperimentData, output: os.Pa
         png = plot_grain(t["pooled"], experiments, g, base / f"removal_{g}.png", series=drawn)
         lines.append(f"![{g}]({png.name})")
         lines.append("")
+    if findings is not None:
+        lines += [f"## What the studies found (`{_rel(findings, base.parent)}`)", "",
+                  Path(findings).read_text().strip(), ""]
     output.write_text("\n".join(lines) + "\n")
     return output

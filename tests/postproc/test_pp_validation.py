@@ -97,6 +97,29 @@ def test_report_and_cli(tmp_path, capsys):
         validation.fitted_series(bad)
 
 
+def test_the_report_ends_with_the_findings_of_the_studies(tmp_path, capsys):
+    run = tmp_path / "runs" / "long_s1"
+    shutil.copytree(RUN_SMALL, run)
+    cal = _calibration(tmp_path)
+    findings = tmp_path / "validation" / "FINDINGS.md"
+    findings.parent.mkdir(parents=True)
+    findings.write_text("Millet at 60 s is missed because of its intercept.\n")
+    out = tmp_path / "validation" / "REPORT.md"
+    rc = cli.main(["validate-report", str(run), "--calibration", str(cal), "--output", str(out),
+                   "--findings", str(findings)])
+    assert rc == 0, capsys.readouterr().err
+    text = out.read_text()
+    head = "## What the studies found (`validation/FINDINGS.md`)"
+    assert head in text and text.index(head) > text.index("## Targets")
+    assert text.rstrip().endswith("Millet at 60 s is missed because of its intercept.")
+    # a findings file that is not there: refused by name, no report
+    out2 = tmp_path / "validation" / "R2.md"
+    rc = cli.main(["validate-report", str(run), "--calibration", str(cal), "--output", str(out2),
+                   "--findings", str(tmp_path / "nope.md")])
+    assert rc != 0 and not out2.exists()
+    assert "nope.md" in capsys.readouterr().err
+
+
 def test_grain_histograms_of_several_runs(tmp_path, capsys):
     """tadd-post grains --histogram: several runs side by side at chosen times (the size-spread
     study's figure); several runs without --histogram are refused."""

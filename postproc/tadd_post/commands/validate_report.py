@@ -33,6 +33,10 @@ def get_parser() -> argparse.ArgumentParser:
                         "long it took")
     p.add_argument("--note", default="", metavar="TEXT",
                    help="a paragraph for the head of the report (e.g. which runs, how short)")
+    p.add_argument("--findings", metavar="PATH", default=None,
+                   help="markdown of what the studies found, e.g. why a target is missed: "
+                        "appended to the report under its own heading (make validate passes "
+                        "validation/FINDINGS.md)")
     return p
 
 
@@ -42,7 +46,7 @@ def _body(args: argparse.Namespace) -> int:
     elapsed = time.time() - args.started_at if args.started_at is not None else None
     path = validation.write_report(runs, exp, args.output,
                                    args.calibration or default_output(), elapsed_s=elapsed,
-                                   note=args.note)
+                                   note=args.note, findings=args.findings)
     print(f"wrote {path}")
     return 0
 

@@ -40,7 +40,7 @@ BED = "bench/in.bed"
 STUDIES = ("speed", "overhead", "profile", "parallel", "whole", "acceleration", "growth", "triangles",
            "stiffness")
 SORGHUM_RADIUS = deck.preset("sorghum")["grain_radius"]   # m; bench/in.bed uses the same grain
-TADD_TRIANGLES = 168 + 576 + 96   # disk, six cups, plate (meshes/README.md)
+TADD_TRIANGLES = 168 + 144   # disk and six cups of the default deck; its plate is a plane (meshes/README.md)
 
 
 class BenchError(RuntimeError):
@@ -100,10 +100,13 @@ def command(deck_file: str, out: Path, np: int, variables: dict, mpirun: bool = 
     return launch.command(deck_file, out, extra, np=np, launcher=LAUNCHER)
 
 
-def steps_wanted(deck: str, variables: dict) -> int:
-    if deck == BED:
+def steps_wanted(deck_file: str, variables: dict) -> int:
+    if deck_file == BED:
         return int(variables.get("steps", 1000))
-    return round(float(variables.get("retention", 60)) / float(variables.get("dt", 1e-5)))
+    # the run's dt: given, or its speed preset's default
+    dt_run = variables.get("dt", deck.effective_defaults({k: str(v) for k, v in variables.items()},
+                                                        ROOT / TADD)["dt"])
+    return round(float(variables.get("retention", 60)) / float(dt_run))
 
 
 def parse_run(name: str, deck_file: str, np: int, variables: dict, out: Path, wall: float, cmd) -> dict:
@@ -691,6 +694,9 @@ def mean_sd(values):
     return statistics.mean(values), (statistics.stdev(values) if len(values) > 1 else 0.0)
 
 
+CUT_THROUGH_CUPS = -0.0186   # m: 274 of the 549 grains on each side (bench/README.md), through cups 3 and 5
+
+
 def study_speed(args, work):
     """Each speed lever alone and all together against the reference (-var speed reference):
     the stiffness series with replicate seeds (np 1, two at a time), short timed runs of each
@@ -782,13 +788,49 @@ def study_speed(args, work):
               "speed is given, not judged: every softening slows it by more than the seeds' spread.", ""]
     for e, ok, note in verdicts[1:]:
         lines.append(f"- E = {e:g} Pa: {note}: {'holds' if ok else 'does not hold'}")
+    # 1b. the coarser cups, at the fast stiffness: against the same stiffness with the reference cups
+    e_fast = float(fast["youngs"])
+    coarse = []
+    for i in range(0, len(seeds), 2):
+        pair = [Run(f"speed_cups_s{seed}", work, reuse=args.reuse, retention=T, seed=seed,
+                    speed="reference", youngs=fast["youngs"], dt=fast["dt"], cup_mesh=fast["cup_mesh"])
+                for seed in seeds[i:i + 2]]
+        done = side_by_side(*pair) if len(pair) == 2 else (pair[0].start().finish(),)
+        for r in done:
+            r["numbers"] = validation_numbers(r["out"])
+            r["fed"] = fed_numbers(r["out"])
+            coarse.append(r)
+    if e_fast in series:
+        lines += ["", f"### Coarser cups (E = {e_fast:g} Pa, dt = {fast['dt']} s, {T:g} s, seeds "
+                  f"{args.speed_seeds}, np 1)", "",
+                  f"`{fast['cup_mesh']}` (12 segments x 1 row, 24 triangles a cup) against "
+                  f"`{reference['cup_mesh']}` (24 x 2, 96), both with `curvature cups cylinder` in "
+                  "the fix (the wear law's contact geometry is the round cup's).", "",
+                  "| cups | " + " | ".join(f"{g} rate (%/s) | {g} on disk | {g} bed speed (m/s)" for g in grains)
+                  + " | cup walls share (%) | s per simulated s |",
+                  "|---|" + "---|---|---|" * len(grains) + "---|---|"]
+        for label, rs in ((reference["cup_mesh"], series[e_fast]), (fast["cup_mesh"], coarse)):
+            cells = []
+            for g in grains:
+                cells += [f"{m:.{p}f} +- {sd:.{p}f}" for (m, sd), p in (
+                    (mean_sd([r["numbers"][g][k] for r in rs]), p) for k, p in (("rate", 5), ("on_disk", 1), ("bed_speed", 3)))]
+            wall = mean_sd([r["fed"]["wall_share"] for r in rs])
+            lines.append(f"| {label} | " + " | ".join(cells) + f" | {wall[0]:.2f} +- {wall[1]:.2f} | "
+                         f"{statistics.mean(r['s_per_sim_s'] for r in rs):.2f} |")
+        notes = []
+        for g in grains:
+            d60 = 60 * (mean_sd([r["numbers"][g]["rate"] for r in coarse])[0]
+                        - mean_sd([r["numbers"][g]["rate"] for r in series[e_fast]])[0])
+            dd = (mean_sd([r["numbers"][g]["on_disk"] for r in coarse])[0]
+                  - mean_sd([r["numbers"][g]["on_disk"] for r in series[e_fast]])[0])
+            notes.append(f"{g} {d60:+.3f} pp at 60 s, {dd:+.1f} grains on the disk")
+        lines += ["", "Coarser cups against the reference cups: " + "; ".join(notes) + "."]
     # 2. each lever alone, short timed runs at np 2 (one after the other, twice)
     levers = [("reference", {"speed": "reference"}),
               ("stiffness", {"speed": "reference", "youngs": fast["youngs"], "dt": fast["dt"]}),
               ("plate", {"speed": "reference", "plate": fast["plate"]}),
-              ("cut", {"speed": "reference", "cut_x": fast["cut_x"]}),
-              ("coarse_cups", {"speed": "reference",
-                               "mesh_dir": str(coarse_cup_meshes(work).relative_to(ROOT))}),
+              ("cut", {"speed": "reference", "cut_x": CUT_THROUGH_CUPS}),
+              ("coarse_cups", {"speed": "reference", "cup_mesh": fast["cup_mesh"]}),
               ("fast", {"speed": "fast"})]
     timed = {name: [] for name, _ in levers}
     for rep in range(args.repeat):
@@ -808,7 +850,8 @@ def study_speed(args, work):
                      f"{', '.join(format(r['s_per_sim_s'], '.2f') for r in rs)} | "
                      f"{split.get('nlocal_max', float('nan')):g}, {split.get('nlocal_ave', float('nan')):g} | "
                      f"{ratio_text(ups)} (median {statistics.median(ups):.2f}) |")
-    all_runs = [r for rs in series.values() for r in rs] + [r for rs in timed.values() for r in rs]
+    all_runs = ([r for rs in series.values() for r in rs] + coarse
+                + [r for rs in timed.values() for r in rs])
     # 3. the paper's whole experiment at np 2: reference and fast in turn, and fast at wear_speedup 4
     if args.speed_whole_repeat > 0:
         whole = {"reference": [], "fast": []}

@@ -21,8 +21,14 @@ CUP_HEIGHT        ?= $(call mesh_geometry,cup_height)
 N_CUPS            ?= $(call mesh_geometry,n_cups)
 CUP_CIRCLE_RADIUS ?= $(call mesh_geometry,cup_circle_radius)
 CUP_GAP           ?= $(call mesh_geometry,cup_gap)
-CUP_SEGMENTS      ?= 24
-CUP_ROWS          ?= 2
+# the deck's cups (speed fast): 12 segments x 1 row, 24 triangles a cup, 1.5x faster a step
+# than the 96 of the reference cups (cups_reference.stl, -var speed reference) with the same
+# flow and removal (bench/RESULTS.md, "Speed settings"); fix abrasive/wear's curvature keeps
+# the contact geometry that of the round cup
+CUP_SEGMENTS      ?= 12
+CUP_ROWS          ?= 1
+CUP_REFERENCE_SEGMENTS := 24
+CUP_REFERENCE_ROWS     := 2
 PLATE_MARGIN      ?= 0.005
 PLATE_SEGMENTS    ?= 24
 PLATE_RINGS       ?= 2
@@ -39,9 +45,11 @@ MESH_FLAGS_disk  := -setnumber disk_radius $(DISK_RADIUS) -setnumber disk_segmen
                     -setnumber disk_rings $(DISK_RINGS)
 MESH_FLAGS_cups  := $(MESH_CUPGEOM) -setnumber n_cups $(N_CUPS) \
                     -setnumber cup_segments $(CUP_SEGMENTS) -setnumber cup_rows $(CUP_ROWS)
+MESH_FLAGS_cups_reference := $(MESH_CUPGEOM) -setnumber n_cups $(N_CUPS) \
+                    -setnumber cup_segments $(CUP_REFERENCE_SEGMENTS) -setnumber cup_rows $(CUP_REFERENCE_ROWS)
 MESH_FLAGS_plate := $(MESH_CUPGEOM) -setnumber plate_margin $(PLATE_MARGIN) \
                     -setnumber plate_segments $(PLATE_SEGMENTS) -setnumber plate_rings $(PLATE_RINGS)
-MESH_NAMES := disk cups plate
+MESH_NAMES := disk cups plate cups_reference
 MESH_STLS  := $(MESH_NAMES:%=$(MESH_OUT)/%.stl)
 
 .PHONY: meshes meshes-flags-check
@@ -60,6 +68,12 @@ $(MESH_OUT)/geometry.in: $(MESH_SRC)/geometry.in meshes-flags-check
 $(MESH_OUT)/%.flags: meshes-flags-check
 	@mkdir -p $(@D)
 	@echo '$(MESH_FLAGS_$*)' | cmp -s - $@ || echo '$(MESH_FLAGS_$*)' > $@
+
+# The reference cups: the same cups.geo, finer.
+$(MESH_OUT)/cups_reference.stl: $(MESH_SRC)/cups.geo $(MESH_OUT)/cups_reference.flags | $(MESH_DEPS)
+	@mkdir -p $(@D)
+	$(GMSH) -2 -format stl -v 2 $(MESH_FLAGS_cups_reference) $< -o $@.tmp
+	@mv $@.tmp $@
 
 # Write to a temporary file first: gmsh leaves an empty STL behind on error.
 $(MESH_OUT)/%.stl: $(MESH_SRC)/%.geo $(MESH_OUT)/%.flags | $(MESH_DEPS)

@@ -22,10 +22,11 @@ def info_of(run):
 def settings(run):
     """The deck's line on its speed settings (screen and log): speed, E, dt, plate, cut."""
     m = re.findall(r"^Speed settings \(-var speed (\w+)\): E (\S+) Pa, dt (\S+) s, cover plate as a "
-                   r"(\w+), two-process cut at x = (\S+) m$", run.file("log.liggghts"), re.M)
+                   r"(\w+), two-process cut at x = (\S+) m, cups (\S+)$", run.file("log.liggghts"), re.M)
     assert len(m) == 1, run.file("log.liggghts")[-2000:]
-    speed, e, dt, plate, cut = m[0]
-    return {"speed": speed, "youngs": float(e), "dt": float(dt), "plate": plate, "cut_x": float(cut)}
+    speed, e, dt, plate, cut, cups = m[0]
+    return {"speed": speed, "youngs": float(e), "dt": float(dt), "plate": plate, "cut_x": float(cut),
+            "cup_mesh": cups}
 
 
 def step_of(run):
@@ -47,8 +48,12 @@ def fast_runs(tadd):
 
 
 def test_the_presets_differ_in_what_they_say():
-    assert FAST != REFERENCE and set(REFERENCE) == {"dt", "youngs", "plate", "cut_x"}
+    assert FAST != REFERENCE and set(REFERENCE) == {"dt", "youngs", "plate", "cut_x", "cup_mesh"}
     assert FAST["plate"] == "plane" and REFERENCE["plate"] == "mesh"
+    # the coarser cups of the fast deck: 24 triangles a cup against the reference's 96
+    meshes = ROOT / "build" / "meshes"
+    assert (meshes / FAST["cup_mesh"]).read_text().count("facet normal") == 6 * 24
+    assert (meshes / REFERENCE["cup_mesh"]).read_text().count("facet normal") == 6 * 96
     # the softer grain gets the longer step: the same fraction of the Rayleigh time (1/sqrt(E))
     ratio = float(FAST["dt"]) / float(REFERENCE["dt"])
     assert ratio == pytest.approx((float(REFERENCE["youngs"]) / float(FAST["youngs"])) ** 0.5, rel=0.15)
@@ -62,7 +67,7 @@ def test_fast_settings_are_in_effect(fast_runs, np):
     assert float(info["dt"]) == float(FAST["dt"]) and float(info["youngs"]) == float(FAST["youngs"])
     said = settings(run)
     assert said == {"speed": "fast", "youngs": float(FAST["youngs"]), "dt": float(FAST["dt"]),
-                    "plate": "plane", "cut_x": float(FAST["cut_x"])}
+                    "plate": "plane", "cut_x": float(FAST["cut_x"]), "cup_mesh": FAST["cup_mesh"]}
     assert step_of(run) == pytest.approx(float(FAST["dt"]), rel=1e-9)
     # without a plate mesh in the walls the plate abrades nothing, and says 0
     header, rows = run.table("wear_split.txt")
@@ -71,7 +76,7 @@ def test_fast_settings_are_in_effect(fast_runs, np):
     assert "Grains lost from cups: 0" in run.file("log.liggghts")
 
 
-def test_both_processes_hold_grains_with_the_fast_cut(fast_runs):
+def test_both_processes_hold_grains_where_the_cut_puts_them(fast_runs):
     ave, most, least = nlocal(fast_runs[2])
     grains = fast_runs[2].grains("grains_final.txt")
     assert ave == pytest.approx(len(grains) / 2)
@@ -102,7 +107,8 @@ def test_reference_preset_still_runs_with_the_settings_of_before(tadd):
     assert float(info["dt"]) == float(REFERENCE["dt"]) and float(info["youngs"]) == float(REFERENCE["youngs"])
     assert float(info["cut_x"]) == float(REFERENCE["cut_x"])
     assert settings(run) == {"speed": "reference", "youngs": float(REFERENCE["youngs"]),
-                             "dt": float(REFERENCE["dt"]), "plate": "mesh", "cut_x": float(REFERENCE["cut_x"])}
+                             "dt": float(REFERENCE["dt"]), "plate": "mesh", "cut_x": float(REFERENCE["cut_x"]),
+                             "cup_mesh": REFERENCE["cup_mesh"]}
     assert step_of(run) == pytest.approx(float(REFERENCE["dt"]), rel=1e-9)
     header, rows = run.table("removal.txt")
     assert rows[-1][1] == pytest.approx(SHORT["retention"], abs=1e-9)

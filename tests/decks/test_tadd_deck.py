@@ -236,6 +236,7 @@ def test_still_disk_removes_nothing(blank):
     ({"speed": "turbo"}, "speed"),
     ({"plate": "glass"}, "plate"),
     ({"cut_x": 0.5}, "cut_x"),
+    ({"cup_mesh": "cups_none.stl"}, "cup_mesh"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

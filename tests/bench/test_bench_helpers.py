@@ -39,7 +39,8 @@ def test_parse_run_takes_the_split_of_the_timed_run_only(tmp_path):
     # a set-up run of 5000 steps with another split comes first; the timed run is 0.5 s / 1e-5 s
     (tmp_path / "log.liggghts").write_text(
         _block(0.5, 5000, 549, 274.5, 290, 259) + "consolidation\n" + _block(30.0, 50000, 549, 274.5, 303, 246))
-    r = bench.parse_run("x", bench.TADD, 2, {"retention": 0.5}, tmp_path, 40.0, ["liggghts"])
+    # the reference's dt, 1e-5 s: 0.5 s are 50000 steps
+    r = bench.parse_run("x", bench.TADD, 2, {"retention": 0.5, "speed": "reference"}, tmp_path, 40.0, ["liggghts"])
     assert (r["steps"], r["nlocal_max"], r["nlocal_ave"]) == (50000, 303.0, 274.5)
     assert r["step_us"] == pytest.approx(600.0, rel=1e-12, abs=0)
     # particle-steps per second per core: 549 * 50000 / 30 / 2
@@ -49,6 +50,10 @@ def test_parse_run_takes_the_split_of_the_timed_run_only(tmp_path):
 def test_parse_run_without_the_timed_run_names_the_log(tmp_path):
     (tmp_path / "log.liggghts").write_text(_block(0.5, 5000, 549, 274.5, 290, 259))
     with pytest.raises(bench.BenchError, match=r"no timed run of 50000 steps in .*log\.liggghts"):
+        bench.parse_run("x", bench.TADD, 2, {"retention": 0.5, "speed": "reference"}, tmp_path, 40.0, ["liggghts"])
+    # without a speed preset the deck's own (fast) dt counts the steps
+    fast_steps = round(0.5 / float(bench.deck.defaults()["dt"]))
+    with pytest.raises(bench.BenchError, match=rf"no timed run of {fast_steps} steps in .*log\.liggghts"):
         bench.parse_run("x", bench.TADD, 2, {"retention": 0.5}, tmp_path, 40.0, ["liggghts"])
 
 

@@ -1,6 +1,7 @@
 """-var size_spread 1 (issue 13, item 1): each cup's sample in three sizes of its preset's
 kernel-mass spread (grain_mass_cv, data/grains/kernel_size.csv), 1/6, 2/3, 1/6 of the grains at
-mass factors 1 -+ sqrt(3) cv; the default keeps one size."""
+mass factors 1 -+ sqrt(3) cv; -var size_spread 0 keeps one size; the default is the sample the
+calibration was fitted on (decks/calibration.in)."""
 import shutil
 
 import numpy as np
@@ -18,7 +19,7 @@ def _sizes(run):
     return {k: np.array(v) for k, v in out.items()}
 
 
-def test_three_sizes_of_the_preset_spread_and_one_size_by_default(tadd):
+def test_three_sizes_of_the_preset_spread_and_one_size_when_asked(tadd):
     cups = dict(QUICK, grains=36, cup2="empty", cup3="empty", cup5="empty", cup6="empty")
     spread = tadd("spread", size_spread=1, **cups)
     info = dict(l.split(None, 1) for l in spread.file("run_info.txt").splitlines()
@@ -36,10 +37,16 @@ def test_three_sizes_of_the_preset_spread_and_one_size_by_default(tadd):
         # the middle size is the most common; the mean mass stays near the preset's
         assert counts[1] > counts[0] and counts[1] > counts[2]
         assert np.mean((radii / r) ** 3) == pytest.approx(1.0, abs=0.15)
-    default = tadd("one_size", **cups)
+    one = tadd("one_size", size_spread=0, **cups)
     for cup, grain in ((1, "sorghum"), (4, "millet")):
-        np.testing.assert_allclose(_sizes(default)[cup], deck.preset(grain)["grain_radius"],
+        np.testing.assert_allclose(_sizes(one)[cup], deck.preset(grain)["grain_radius"],
                                    rtol=1e-9)
+    # without -var the run has the calibration's sample
+    default = tadd("calibrated_sample", **cups)
+    info = dict(l.split(None, 1) for l in default.file("run_info.txt").splitlines()
+                if l and not l.startswith("#"))
+    assert info["size_spread"] == deck.defaults()["size_spread"]
+    assert len(np.unique(np.round(_sizes(default)[1], 9))) == (3 if info["size_spread"] == "1" else 1)
 
 
 def test_a_spread_that_leaves_no_small_grain_is_refused(tadd, tmp_path):

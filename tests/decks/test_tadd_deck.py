@@ -124,7 +124,7 @@ def test_a_grain_of_ones_own(tadd, tmp_path):
     preset = (decks / "grains" / "sorghum.in").read_text()
     preset = preset.replace("string sorghum", "string teff").replace("equal 0.00179", "equal 0.0008")
     (decks / "grains" / "teff.in").write_text(preset)
-    run = tadd("teff", deck_dir=decks, cup1="teff", cup2="empty", cup3="empty", **QUICK)
+    run = tadd("teff", deck_dir=decks, cup1="teff", cup2="empty", cup3="empty", size_spread=0, **QUICK)
     grains = run.grains("grains_final.txt")
     teff = [g for g in grains if int(g["type"]) == 1]
     assert len(teff) == 15 and all(abs(g["radius"] - 0.0008) < 1e-6 for g in teff)

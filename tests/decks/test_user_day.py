@@ -173,7 +173,7 @@ def test_presets_hull_fractions_are_the_cited_ones():
 def test_each_grain_its_own_hull_fraction(tadd):
     """-var hull_preset 1 hands each cup its preset's grain_hull through the fix's per-type
     hull (issue 14, item 12): hull left = f m0 - removed for every grain (no hull runs out in
-    a few ms); the default keeps hull 1 for all."""
+    a few ms); -var hull_preset 0 keeps hull 1 for all."""
     cited = _hull_fractions()
     run = tadd("hull_preset", hull_preset=1, **QUICK)
     info = _run_info(run)
@@ -183,7 +183,7 @@ def test_each_grain_its_own_hull_fraction(tadd):
         f = cited["sorghum"] if g["type"] <= 3 else cited["millet"]
         m0 = g["mass"] + g["f_wear[1]"]
         assert g["f_wear[3]"] == pytest.approx(f * m0 - g["f_wear[1]"], rel=1e-6)
-    default = tadd("hull_default", **QUICK)
+    default = tadd("hull_default", hull_preset=0, **QUICK)
     assert [_run_info(default)[f"hull_cup{k}"] for k in range(1, 7)] == ["1"] * 6
     for g in default.grains("grains_final.txt"):
         assert g["f_wear[3]"] == pytest.approx(g["mass"], rel=1e-6)
@@ -200,8 +200,11 @@ def test_hull_preset_needs_every_grain_to_give_its_hull(tadd, tmp_path):
     (decks / "grains" / "teff.in").write_text(mine.replace("string sorghum", "string teff"))
     run = tadd("teff_hull", expect_ok=False, deck_dir=decks, cup2="teff", hull_preset=1, **QUICK)
     assert run.returncode != 0
-    assert "-var hull_preset 1: the preset" in run.output and "teff.in of cup2 gives no grain_hull" in run.output
-    ok = tadd("teff_no_preset", deck_dir=decks, cup2="teff", **QUICK)   # hull_preset 0: not needed
+    assert "-var hull_preset 1 (the default of decks/calibration.in): the preset" in run.output and "teff.in of cup2 gives no grain_hull" in run.output
+    # the calibration's default hull_preset (1) asks for it too, saying how to do without
+    default = tadd("teff_calibrated", expect_ok=False, deck_dir=decks, cup2="teff", **QUICK)
+    assert "teff.in of cup2 gives no grain_hull" in default.output and "-var hull_preset 0" in default.output
+    ok = tadd("teff_no_preset", deck_dir=decks, cup2="teff", hull_preset=0, **QUICK)   # not needed
     assert _run_info(ok)["hull_cup2"] == "1"
 
 

@@ -76,6 +76,9 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed-youngs", default="2e7,1e7,5e6,2e6",
                    help="Young's moduli of the speed study, Pa, the first the reference; dt is "
                         "scaled to the same fraction of the Rayleigh time (default 2e7,1e7,5e6,2e6)")
+    p.add_argument("--speed-dt", default="2.5e-5,3.125e-5",
+                   help="time steps of the speed study's time-step series, s, at the fast stiffness "
+                        "and meshes, beyond the scaled one (default 2.5e-5,3.125e-5: 1 ms / 40, / 32)")
     p.add_argument("--speed-whole-repeat", type=int, default=2,
                    help="rounds of the whole experiment, reference then fast, in the speed study "
                         "(default 2; 0 skips them)")
@@ -694,6 +697,52 @@ def mean_sd(values):
     return statistics.mean(values), (statistics.stdev(values) if len(values) > 1 else 0.0)
 
 
+def replicate_series(prefix, work, seeds, reuse, T, **variables):
+    """One setting with replicate seeds, np 1, two runs at a time; each run with its
+    validation numbers and what the wear law was fed."""
+    done_all = []
+    for i in range(0, len(seeds), 2):
+        pair = [Run(f"{prefix}_s{seed}", work, reuse=reuse, retention=T, seed=seed, **variables)
+                for seed in seeds[i:i + 2]]
+        done = side_by_side(*pair) if len(pair) == 2 else (pair[0].start().finish(),)
+        for r in done:
+            r["numbers"] = validation_numbers(r["out"])
+            r["fed"] = fed_numbers(r["out"])
+            done_all.append(r)
+    return done_all
+
+
+def series_rows(label, rs, grains):
+    """A table row of a replicate series: rate, grains on the disk, bed speed per grain (mean +-
+    sd over the seeds), the cup walls' share and the cost."""
+    cells = []
+    for g in grains:
+        cells += [f"{m:.{p}f} +- {sd:.{p}f}" for (m, sd), p in (
+            (mean_sd([r["numbers"][g][k] for r in rs]), p) for k, p in (("rate", 5), ("on_disk", 1), ("bed_speed", 3)))]
+    wall = mean_sd([r["fed"]["wall_share"] for r in rs])
+    return (f"| {label} | " + " | ".join(cells) + f" | {wall[0]:.2f} +- {wall[1]:.2f} | "
+            f"{statistics.mean(r['s_per_sim_s'] for r in rs):.2f} |")
+
+
+def series_against(rs, ref, grains):
+    """(holds, text): a series against its reference, by the stiffness series' rule: within 0.1 pp
+    at 60 s and the grains on the disk within one grain or twice the standard error."""
+    ok, notes = True, []
+    for g in grains:
+        d60 = 60 * (mean_sd([r["numbers"][g]["rate"] for r in rs])[0]
+                    - mean_sd([r["numbers"][g]["rate"] for r in ref])[0])
+        disk, ref_disk = (mean_sd([r["numbers"][g]["on_disk"] for r in x]) for x in (rs, ref))
+        speed, ref_speed = (mean_sd([r["numbers"][g]["bed_speed"] for r in x])[0] for x in (rs, ref))
+        spread = 2 * math.hypot(ref_disk[1], disk[1]) / math.sqrt(len(rs))
+        ok &= abs(d60) <= 0.1 and abs(disk[0] - ref_disk[0]) <= max(spread, 1.0)
+        notes.append(f"{g} {d60:+.3f} pp at 60 s, {disk[0] - ref_disk[0]:+.1f} grains on the disk, "
+                     f"bed speed {100 * (speed / ref_speed - 1):+.1f} %")
+    return ok, "; ".join(notes)
+
+
+SERIES_TAIL = " | cup walls share (%) | s per simulated s |"
+
+
 CUT_THROUGH_CUPS = -0.0186   # m: 274 of the 549 grains on each side (bench/README.md), through cups 3 and 5
 
 
@@ -788,49 +837,69 @@ def study_speed(args, work):
               "speed is given, not judged: every softening slows it by more than the seeds' spread.", ""]
     for e, ok, note in verdicts[1:]:
         lines.append(f"- E = {e:g} Pa: {note}: {'holds' if ok else 'does not hold'}")
-    # 1b. the coarser cups, at the fast stiffness: against the same stiffness with the reference cups
+    # 1b. the coarser cups, at the fast stiffness: against the same stiffness with the reference cups;
+    # 1c. the coarser disk on top; 1d. longer time steps at the fast stiffness and meshes
     e_fast = float(fast["youngs"])
-    coarse = []
-    for i in range(0, len(seeds), 2):
-        pair = [Run(f"speed_cups_s{seed}", work, reuse=args.reuse, retention=T, seed=seed,
-                    speed="reference", youngs=fast["youngs"], dt=fast["dt"], cup_mesh=fast["cup_mesh"])
-                for seed in seeds[i:i + 2]]
-        done = side_by_side(*pair) if len(pair) == 2 else (pair[0].start().finish(),)
-        for r in done:
-            r["numbers"] = validation_numbers(r["out"])
-            r["fed"] = fed_numbers(r["out"])
-            coarse.append(r)
+    dt_scaled = scaled_dt(e_fast, ref_e, ref_dt)
+    at_fast_e = {"speed": "reference", "youngs": fast["youngs"], "dt": e_label(dt_scaled)}
+    coarse = replicate_series("speed_cups", work, seeds, args.reuse, T, **at_fast_e, cup_mesh=fast["cup_mesh"])
+    meshes_fast = dict(at_fast_e, cup_mesh=fast["cup_mesh"], disk_mesh=fast["disk_mesh"])
+    disk = replicate_series("speed_disk", work, seeds, args.reuse, T, **meshes_fast)
+    steps = [float(x) for x in args.speed_dt.split(",") if x.strip()]
+    by_dt = {dt_scaled: disk}
+    for d in steps:
+        by_dt[d] = replicate_series(f"speed_dt{e_label(d)}", work, seeds, args.reuse, T,
+                                    **dict(meshes_fast, dt=e_label(d)))
+    head = " | ".join(f"{g} rate (%/s) | {g} on disk | {g} bed speed (m/s)" for g in grains)
+    rule = "|---|" + "---|---|---|" * len(grains) + "---|---|"
     if e_fast in series:
-        lines += ["", f"### Coarser cups (E = {e_fast:g} Pa, dt = {fast['dt']} s, {T:g} s, seeds "
+        lines += ["", f"### Coarser meshes (E = {e_fast:g} Pa, dt = {dt_scaled:g} s, {T:g} s, seeds "
                   f"{args.speed_seeds}, np 1)", "",
-                  f"`{fast['cup_mesh']}` (12 segments x 1 row, 24 triangles a cup) against "
+                  f"Cups: `{fast['cup_mesh']}` (12 segments x 1 row, 24 triangles a cup) against "
                   f"`{reference['cup_mesh']}` (24 x 2, 96), both with `curvature cups cylinder` in "
-                  "the fix (the wear law's contact geometry is the round cup's).", "",
-                  "| cups | " + " | ".join(f"{g} rate (%/s) | {g} on disk | {g} bed speed (m/s)" for g in grains)
-                  + " | cup walls share (%) | s per simulated s |",
-                  "|---|" + "---|---|---|" * len(grains) + "---|---|"]
-        for label, rs in ((reference["cup_mesh"], series[e_fast]), (fast["cup_mesh"], coarse)):
-            cells = []
-            for g in grains:
-                cells += [f"{m:.{p}f} +- {sd:.{p}f}" for (m, sd), p in (
-                    (mean_sd([r["numbers"][g][k] for r in rs]), p) for k, p in (("rate", 5), ("on_disk", 1), ("bed_speed", 3)))]
-            wall = mean_sd([r["fed"]["wall_share"] for r in rs])
-            lines.append(f"| {label} | " + " | ".join(cells) + f" | {wall[0]:.2f} +- {wall[1]:.2f} | "
-                         f"{statistics.mean(r['s_per_sim_s'] for r in rs):.2f} |")
-        notes = []
-        for g in grains:
-            d60 = 60 * (mean_sd([r["numbers"][g]["rate"] for r in coarse])[0]
-                        - mean_sd([r["numbers"][g]["rate"] for r in series[e_fast]])[0])
-            dd = (mean_sd([r["numbers"][g]["on_disk"] for r in coarse])[0]
-                  - mean_sd([r["numbers"][g]["on_disk"] for r in series[e_fast]])[0])
-            notes.append(f"{g} {d60:+.3f} pp at 60 s, {dd:+.1f} grains on the disk")
-        lines += ["", "Coarser cups against the reference cups: " + "; ".join(notes) + "."]
+                  "the fix (the wear law's contact geometry is the round cup's). Disk, with the coarse "
+                  f"cups: `{fast['disk_mesh']}` (12 sectors x 2 rings, 36 triangles) against "
+                  f"`{reference['disk_mesh']}` (24 x 4, 168); the disk is flat and spins as the "
+                  "mesh's surface velocity, so both are the same surface.", "",
+                  "| meshes | " + head + SERIES_TAIL, rule]
+        for label, rs in ((f"{reference['cup_mesh']}, {reference['disk_mesh']}", series[e_fast]),
+                          (f"{fast['cup_mesh']}, {reference['disk_mesh']}", coarse),
+                          (f"{fast['cup_mesh']}, {fast['disk_mesh']}", disk)):
+            lines.append(series_rows(label, rs, grains))
+        lines += ["", "Coarser cups against the reference cups: " + series_against(coarse, series[e_fast], grains)[1] + ".",
+                  "Coarser disk against the reference disk (both with the coarser cups): "
+                  + series_against(disk, coarse, grains)[1] + "."]
+    lines += ["", f"### Time step at E = {e_fast:g} Pa ({T:g} s, seeds {args.speed_seeds}, np 1, the "
+              "coarser meshes)", "",
+              f"dt beyond the {dt_scaled:g} s of the scaled series, against it; dt / T_R as above (LIGGGHTS's "
+              "own `fix check/timestep/gran` gives 23.6 % at 2e-5 s for the smallest millet grain of the "
+              "size spread). DEM practice keeps dt at 20-40 % of the Rayleigh time, the lower end for "
+              "dense beds.", "",
+              "| dt (s) | dt / T_R millet | " + head + SERIES_TAIL, rule]
+    for d, rs in by_dt.items():
+        lines.append(series_rows(f"{d:g} | {d / rayleigh_time(radius, density, e_fast, poisson):.2f}", rs, grains))
+    lines.append("")
+    for d in steps:
+        ok, note = series_against(by_dt[d], disk, grains)
+        lines.append(f"- dt = {d:g} s: {note}: {'holds' if ok else 'does not hold'}")
+    fast_dt = float(fast["dt"])
+    if fast_dt in by_dt:
+        ok, note = series_against(by_dt[fast_dt], series[moduli[0]], grains)
+        cost = statistics.mean(r["s_per_sim_s"] for r in by_dt[fast_dt])
+        lines += ["", f"All the fast settings together (E {fast['youngs']} Pa, dt {fast['dt']} s, the "
+                  "coarser meshes; the plate a mesh here, the plane of the fast deck removes nothing) "
+                  f"against the reference (E {reference['youngs']} Pa, dt {reference['dt']} s): {note}: "
+                  f"{'holds' if ok else 'does not hold'}; a simulated second {ref_cost / cost:.2f}x cheaper."]
     # 2. each lever alone, short timed runs at np 2 (one after the other, twice)
     levers = [("reference", {"speed": "reference"}),
-              ("stiffness", {"speed": "reference", "youngs": fast["youngs"], "dt": fast["dt"]}),
+              ("stiffness", dict(at_fast_e))]
+    if float(fast["dt"]) != dt_scaled:   # a time step beyond the scaled one is a lever of its own
+        levers.append(("time_step", {"speed": "reference", "youngs": fast["youngs"], "dt": fast["dt"]}))
+    levers += [
               ("plate", {"speed": "reference", "plate": fast["plate"]}),
               ("cut", {"speed": "reference", "cut_x": CUT_THROUGH_CUPS}),
               ("coarse_cups", {"speed": "reference", "cup_mesh": fast["cup_mesh"]}),
+              ("coarse_disk", {"speed": "reference", "disk_mesh": fast["disk_mesh"]}),
               ("fast", {"speed": "fast"})]
     timed = {name: [] for name, _ in levers}
     for rep in range(args.repeat):
@@ -842,7 +911,7 @@ def study_speed(args, work):
               "| lever | settings | s per simulated s | grains per process (largest, mean) | "
               "speed-up against the reference of the same round |",
               "|---|---|---|---|---|"]
-    for name, extra in levers:
+    for name, extra in levers if args.repeat > 0 else ():   # --repeat 0: the series only
         rs = timed[name]
         ups = [ref["s_per_sim_s"] / r["s_per_sim_s"] for ref, r in zip(timed["reference"], rs)]
         split = rs[-1]
@@ -851,6 +920,7 @@ def study_speed(args, work):
                      f"{split.get('nlocal_max', float('nan')):g}, {split.get('nlocal_ave', float('nan')):g} | "
                      f"{ratio_text(ups)} (median {statistics.median(ups):.2f}) |")
     all_runs = ([r for rs in series.values() for r in rs] + coarse
+                + [r for rs in by_dt.values() for r in rs if r not in disk] + disk
                 + [r for rs in timed.values() for r in rs])
     # 3. the paper's whole experiment at np 2: reference and fast in turn, and fast at wear_speedup 4
     if args.speed_whole_repeat > 0:

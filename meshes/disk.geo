@@ -4,10 +4,10 @@
 // STRUCTURED POLAR mesh: disk_rings equal-width rings x disk_segments equal
 // sectors.  The innermost ring is a fan of disk_segments triangles around the
 // centre, every other ring has 2*disk_segments triangles:
-//     triangles = disk_segments * (2*disk_rings - 1)     (default 24*7 = 168)
+//     triangles = disk_segments * (2*disk_rings - 1)     (24*7 = 168; the deck's 12*3 = 36)
 // All vertices lie exactly on the ring circles (r = i*disk_radius/disk_rings).
 // Coarse on purpose (mesh walls dominate LIGGGHTS step time); the rings keep
-// the elements compact (no 125 mm long slivers), smallest angle 14 deg.
+// the elements compact (no 125 mm long slivers), smallest angle 14 deg (24 x 4).
 //
 // Normal: +z (UP, towards the grains), by construction (a radial line from the
 // centre outward, rotated counter-clockwise about +z).

@@ -14,8 +14,14 @@ MESH_SRC  := meshes
 mesh_geometry = $(shell awk '$$1 == "variable" && $$2 == "mesh_$(1)" && $$3 == "equal" { print $$4 }' $(MESH_SRC)/geometry.in)
 
 DISK_RADIUS       ?= $(call mesh_geometry,disk_radius)
-DISK_SEGMENTS     ?= 24
-DISK_RINGS        ?= 4
+# the deck's disk (speed fast): 12 sectors x 2 rings, 36 triangles, 1.15x faster a step than the
+# 168 of the reference disk (disk_reference.stl, -var speed reference) with the same removal and
+# flow (bench/RESULTS.md, "Speed settings"); the disk is flat and its spin is the mesh's
+# surface velocity, so a coarse mesh is the same surface
+DISK_SEGMENTS     ?= 12
+DISK_RINGS        ?= 2
+DISK_REFERENCE_SEGMENTS := 24
+DISK_REFERENCE_RINGS    := 4
 CUP_RADIUS        ?= $(call mesh_geometry,cup_radius)
 CUP_HEIGHT        ?= $(call mesh_geometry,cup_height)
 N_CUPS            ?= $(call mesh_geometry,n_cups)
@@ -43,13 +49,15 @@ MESH_CUPGEOM := -setnumber cup_radius $(CUP_RADIUS) -setnumber cup_height $(CUP_
                 -setnumber cup_circle_radius $(CUP_CIRCLE_RADIUS) -setnumber gap $(CUP_GAP)
 MESH_FLAGS_disk  := -setnumber disk_radius $(DISK_RADIUS) -setnumber disk_segments $(DISK_SEGMENTS) \
                     -setnumber disk_rings $(DISK_RINGS)
+MESH_FLAGS_disk_reference := -setnumber disk_radius $(DISK_RADIUS) \
+                    -setnumber disk_segments $(DISK_REFERENCE_SEGMENTS) -setnumber disk_rings $(DISK_REFERENCE_RINGS)
 MESH_FLAGS_cups  := $(MESH_CUPGEOM) -setnumber n_cups $(N_CUPS) \
                     -setnumber cup_segments $(CUP_SEGMENTS) -setnumber cup_rows $(CUP_ROWS)
 MESH_FLAGS_cups_reference := $(MESH_CUPGEOM) -setnumber n_cups $(N_CUPS) \
                     -setnumber cup_segments $(CUP_REFERENCE_SEGMENTS) -setnumber cup_rows $(CUP_REFERENCE_ROWS)
 MESH_FLAGS_plate := $(MESH_CUPGEOM) -setnumber plate_margin $(PLATE_MARGIN) \
                     -setnumber plate_segments $(PLATE_SEGMENTS) -setnumber plate_rings $(PLATE_RINGS)
-MESH_NAMES := disk cups plate cups_reference
+MESH_NAMES := disk cups plate disk_reference cups_reference
 MESH_STLS  := $(MESH_NAMES:%=$(MESH_OUT)/%.stl)
 
 .PHONY: meshes meshes-flags-check
@@ -69,10 +77,10 @@ $(MESH_OUT)/%.flags: meshes-flags-check
 	@mkdir -p $(@D)
 	@echo '$(MESH_FLAGS_$*)' | cmp -s - $@ || echo '$(MESH_FLAGS_$*)' > $@
 
-# The reference cups: the same cups.geo, finer.
-$(MESH_OUT)/cups_reference.stl: $(MESH_SRC)/cups.geo $(MESH_OUT)/cups_reference.flags | $(MESH_DEPS)
+# The reference disk and cups: the same .geo, finer.
+$(MESH_OUT)/%_reference.stl: $(MESH_SRC)/%.geo $(MESH_OUT)/%_reference.flags | $(MESH_DEPS)
 	@mkdir -p $(@D)
-	$(GMSH) -2 -format stl -v 2 $(MESH_FLAGS_cups_reference) $< -o $@.tmp
+	$(GMSH) -2 -format stl -v 2 $(MESH_FLAGS_$*_reference) $< -o $@.tmp
 	@mv $@.tmp $@
 
 # Write to a temporary file first: gmsh leaves an empty STL behind on error.

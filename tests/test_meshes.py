@@ -65,8 +65,9 @@ def geo_defaults(name):
 
 
 def mesh_params(name):
-    """Parameters an STL was built with: .geo defaults + recorded -setnumber flags."""
-    p = geo_defaults(name)
+    """Parameters an STL was built with: .geo defaults + recorded -setnumber flags (the
+    reference meshes, NAME_reference.stl, come from NAME.geo)."""
+    p = geo_defaults(name.removesuffix("_reference"))
     flags = MESH_DIR / f"{name}.flags"
     if flags.exists():
         tok = flags.read_text().split()
@@ -188,9 +189,10 @@ def check_polar_flat(v, z, r_in, r_out, segments, rings):
 
 
 # --------------------------------------------------------------------------- disk
-def test_disk():
-    p = mesh_params("disk")
-    normals, v = load("disk")
+@pytest.mark.parametrize("name", ["disk", "disk_reference"])
+def test_disk(name):
+    p = mesh_params(name)
+    normals, v = load(name)
     nseg, nring = int(p["disk_segments"]), int(p["disk_rings"])
     assert len(v) == nseg * (2 * nring - 1)
     assert len(v) <= DISK_MAX_TRIANGLES

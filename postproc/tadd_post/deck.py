@@ -38,7 +38,7 @@ POOLED_GRAINS = ("sorghum", "millet")
 #: the keys decks/in.tadd writes to run_info.txt (decks/lib/run_info.in), in its order
 RUN_INFO_KEYS = tuple([f"cup{k}" for k in range(1, N_CUPS + 1)]
                       + [f"grains_cup{k}" for k in range(1, N_CUPS + 1)]
-                      + ["speed", "plate", "cut_x", "rpm", "retention", "scale", "wear_speedup", "dt", "disk_friction",
+                      + ["speed", "plate", "cut_x", "cup_mesh", "disk_mesh", "rpm", "retention", "scale", "wear_speedup", "dt", "disk_friction",
                          "wall_friction", "rolling_friction", "rolling_mu", "damping_reading",
                          "shear_modulus", "hull", "hull_preset"]
                       + [f"hull_cup{k}" for k in range(1, N_CUPS + 1)]

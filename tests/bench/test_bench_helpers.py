@@ -92,3 +92,21 @@ def test_progress_follows_the_stages_and_the_dehulling_clock(tmp_path):
         "    Step       t_dehull    Atoms           lost \n  8100000             79      549    0 \n"
         "  8150000           79.5      549              0 \n")
     assert run.progress() == "79.5 of 240 s of dehulling"
+
+
+def _series(rate, on_disk, speed, n=3, spread=0.0):
+    return [{"numbers": {"millet": {"rate": rate, "on_disk": on_disk + spread * (i - 1), "bed_speed": speed}}}
+            for i in range(n)]
+
+
+def test_series_against_holds_within_a_tenth_of_a_point_and_a_grain():
+    ref = _series(0.0390, 28.0, 0.140)
+    # 60 s x 0.0010 %/s = +0.06 pp and 0.9 grains more: holds; the bed 5 % faster is told, not judged
+    ok, text = bench.series_against(_series(0.0400, 28.9, 0.147), ref, ["millet"])
+    assert ok and "millet +0.060 pp at 60 s, +0.9 grains on the disk, bed speed +5.0 %" == text
+    # +0.12 pp at 60 s: does not hold
+    assert not bench.series_against(_series(0.0410, 28.0, 0.140), ref, ["millet"])[0]
+    # 1.5 grains more does not hold, unless the seeds' spread is wider: 2 x sqrt(2) x 1.5 / sqrt(3)
+    assert not bench.series_against(_series(0.0390, 29.5, 0.140), ref, ["millet"])[0]
+    wide = _series(0.0390, 29.5, 0.140, spread=1.5)
+    assert bench.series_against(wide, _series(0.0390, 28.0, 0.140, spread=1.5), ["millet"])[0]

@@ -1,6 +1,7 @@
 """decks/in.tadd's speed settings (-var speed fast, the default, and -var speed reference):
 each setting is in effect, a run with them holds on np 1 and np 2, and the reference still runs
 (bench/RESULTS.md, "Speed settings", measures what they change)."""
+import math
 import re
 
 import pytest
@@ -22,11 +23,11 @@ def info_of(run):
 def settings(run):
     """The deck's line on its speed settings (screen and log): speed, E, dt, plate, cut."""
     m = re.findall(r"^Speed settings \(-var speed (\w+)\): E (\S+) Pa, dt (\S+) s, cover plate as a "
-                   r"(\w+), two-process cut at x = (\S+) m, cups (\S+)$", run.file("log.liggghts"), re.M)
+                   r"(\w+), two-process cut at x = (\S+) m, cups (\S+), disk (\S+)$", run.file("log.liggghts"), re.M)
     assert len(m) == 1, run.file("log.liggghts")[-2000:]
-    speed, e, dt, plate, cut, cups = m[0]
+    speed, e, dt, plate, cut, cups, disk = m[0]
     return {"speed": speed, "youngs": float(e), "dt": float(dt), "plate": plate, "cut_x": float(cut),
-            "cup_mesh": cups}
+            "cup_mesh": cups, "disk_mesh": disk}
 
 
 def step_of(run):
@@ -48,15 +49,38 @@ def fast_runs(tadd):
 
 
 def test_the_presets_differ_in_what_they_say():
-    assert FAST != REFERENCE and set(REFERENCE) == {"dt", "youngs", "plate", "cut_x", "cup_mesh"}
+    assert FAST != REFERENCE and set(REFERENCE) == {"dt", "youngs", "plate", "cut_x", "cup_mesh",
+                                                         "disk_mesh"}
     assert FAST["plate"] == "plane" and REFERENCE["plate"] == "mesh"
     # the coarser cups of the fast deck: 24 triangles a cup against the reference's 96
     meshes = ROOT / "build" / "meshes"
     assert (meshes / FAST["cup_mesh"]).read_text().count("facet normal") == 6 * 24
     assert (meshes / REFERENCE["cup_mesh"]).read_text().count("facet normal") == 6 * 96
-    # the softer grain gets the longer step: the same fraction of the Rayleigh time (1/sqrt(E))
-    ratio = float(FAST["dt"]) / float(REFERENCE["dt"])
-    assert ratio == pytest.approx((float(REFERENCE["youngs"]) / float(FAST["youngs"])) ** 0.5, rel=0.15)
+    # and the coarser disk: 12 sectors x (2 x 2 rings - 1) against 24 x (2 x 4 - 1)
+    assert (meshes / FAST["disk_mesh"]).read_text().count("facet normal") == 12 * 3
+    assert (meshes / REFERENCE["disk_mesh"]).read_text().count("facet normal") == 24 * 7
+    # the time steps against the Rayleigh time of a millet grain (the smaller grain): the reference
+    # at 20 %, the fast deck within the 20-40 % of DEM practice
+    ref = rayleigh_fraction(float(REFERENCE["dt"]), float(REFERENCE["youngs"]))
+    fast = rayleigh_fraction(float(FAST["dt"]), float(FAST["youngs"]))
+    assert ref == pytest.approx(0.203, abs=0.002)
+    assert ref <= fast <= 0.40
+
+
+def rayleigh_fraction(dt, youngs, grain="millet"):
+    """dt / T_R, T_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu))."""
+    p = deck.preset(grain, DECK)
+    r, rho, nu = p["grain_radius"], p["grain_density"], p["grain_poisson"]
+    shear = youngs / (2 * (1 + nu))
+    return dt / (math.pi * r * math.sqrt(rho / shear) / (0.1631 * nu + 0.8766))
+
+
+def test_rayleigh_time_worked_out_by_hand():
+    # millet r = 1.25 mm, rho = 1035 kg/m3, nu = 0.3 at E = 2e7 Pa: G = 7.692e6 Pa,
+    # sqrt(rho / G) = 0.011600 s/m, T_R = pi 1.25e-3 0.011600 / 0.92553 = 4.922e-5 s
+    p = deck.preset("millet", DECK)
+    assert (p["grain_radius"], p["grain_density"], p["grain_poisson"]) == (0.00125, 1035.0, 0.3)
+    assert rayleigh_fraction(1e-5, 2e7) == pytest.approx(1e-5 / 4.922e-5, rel=1e-3)
 
 
 @pytest.mark.parametrize("np", [1, 2])
@@ -67,7 +91,9 @@ def test_fast_settings_are_in_effect(fast_runs, np):
     assert float(info["dt"]) == float(FAST["dt"]) and float(info["youngs"]) == float(FAST["youngs"])
     said = settings(run)
     assert said == {"speed": "fast", "youngs": float(FAST["youngs"]), "dt": float(FAST["dt"]),
-                    "plate": "plane", "cut_x": float(FAST["cut_x"]), "cup_mesh": FAST["cup_mesh"]}
+                    "plate": "plane", "cut_x": float(FAST["cut_x"]), "cup_mesh": FAST["cup_mesh"],
+                    "disk_mesh": FAST["disk_mesh"]}
+    assert info["cup_mesh"] == FAST["cup_mesh"] and info["disk_mesh"] == FAST["disk_mesh"]
     assert step_of(run) == pytest.approx(float(FAST["dt"]), rel=1e-9)
     # without a plate mesh in the walls the plate abrades nothing, and says 0
     header, rows = run.table("wear_split.txt")
@@ -108,7 +134,8 @@ def test_reference_preset_still_runs_with_the_settings_of_before(tadd):
     assert float(info["cut_x"]) == float(REFERENCE["cut_x"])
     assert settings(run) == {"speed": "reference", "youngs": float(REFERENCE["youngs"]),
                              "dt": float(REFERENCE["dt"]), "plate": "mesh", "cut_x": float(REFERENCE["cut_x"]),
-                             "cup_mesh": REFERENCE["cup_mesh"]}
+                             "cup_mesh": REFERENCE["cup_mesh"], "disk_mesh": REFERENCE["disk_mesh"]}
+    assert info["disk_mesh"] == REFERENCE["disk_mesh"]
     assert step_of(run) == pytest.approx(float(REFERENCE["dt"]), rel=1e-9)
     header, rows = run.table("removal.txt")
     assert rows[-1][1] == pytest.approx(SHORT["retention"], abs=1e-9)

@@ -237,6 +237,7 @@ def test_still_disk_removes_nothing(blank):
     ({"plate": "glass"}, "plate"),
     ({"cut_x": 0.5}, "cut_x"),
     ({"cup_mesh": "cups_none.stl"}, "cup_mesh"),
+    ({"disk_mesh": "disk_none.stl"}, "disk_mesh"),
 ])
 def test_bad_var_is_refused(tadd, variables, named):
     name = "bad_" + "_".join(f"{k}{v}" for k, v in variables.items())

@@ -44,7 +44,7 @@ def test_every_option_of_the_deck_is_documented_with_its_true_default():
             assert _number_or_word(m.group(2)) == _number_or_word(reference[name]), name
         else:
             assert _number_or_word(o.documented_default) == _number_or_word(o.default), name
-    assert set(reference) == {"dt", "youngs", "plate", "cut_x", "cup_mesh"}
+    assert set(reference) == {"dt", "youngs", "plate", "cut_x", "cup_mesh", "disk_mesh"}
     assert deck.effective_defaults({"speed": "reference"}, DECK)["dt"] == reference["dt"]
     assert deck.effective_defaults({}, DECK)["dt"] == opts["dt"].default
     with pytest.raises(deck.DeckError, match="-var speed turbo: no preset .*known: fast, reference"):

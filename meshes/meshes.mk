@@ -14,10 +14,11 @@ MESH_SRC  := meshes
 mesh_geometry = $(shell awk '$$1 == "variable" && $$2 == "mesh_$(1)" && $$3 == "equal" { print $$4 }' $(MESH_SRC)/geometry.in)
 
 DISK_RADIUS       ?= $(call mesh_geometry,disk_radius)
-# the deck's disk (speed fast): 12 sectors x 2 rings, 36 triangles, 1.15x faster a step than the
-# 168 of the reference disk (disk_reference.stl, -var speed reference) with the same removal and
-# flow (bench/RESULTS.md, "Speed settings"); the disk is flat and its spin is the mesh's
-# surface velocity, so a coarse mesh is the same surface
+# the deck's disk (speed fast): 12 sectors x 2 rings, 36 triangles, 1.06-1.15x faster a step than
+# the 168 of the reference disk (disk_reference.stl, -var speed reference); the disk is flat and
+# its spin is the mesh's surface velocity, so a coarse mesh is the same surface, but its fewer
+# triangle edges let the bed run 8-12 % faster (bench/RESULTS.md, "Speed settings": with the
+# other fast settings the flow and removal are the reference's)
 DISK_SEGMENTS     ?= 12
 DISK_RINGS        ?= 2
 DISK_REFERENCE_SEGMENTS := 24

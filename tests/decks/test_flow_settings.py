@@ -34,9 +34,13 @@ def test_flow_settings_run_and_counts_hold_together(tadd, np):
     assert (i["rolling_friction"], float(i["rolling_mu"])) == ("epsd2", 0.1)
     assert (i["damping_reading"], float(i["wall_friction"])) == ("energy", 0.2)
     assert not (run.out / "disk_cup2.txt").exists()            # empty cups write no table
+    # rows on output times, whatever dt: at the deck's dt 1e-4 s is not a whole number of steps
+    # (decks/lib/flow_sampling.in)
+    out_steps = round(FLOW["output_every"] / float(i["dt"]))
     for k in (1, 4):
         rows = flow_rows(run, k)
         assert len(rows) >= 3
+        assert all(r["TimeStep"] % out_steps == 0 for r in rows), [r["TimeStep"] for r in rows]
         for r in rows:
             on, n1, n2, touched = (r[c.format(k=k)] for c in COLUMNS[1:5])
             # a grain overlapping the disk is within 0.1 mm of it, and has touched it in the window

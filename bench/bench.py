@@ -323,7 +323,6 @@ def study_profile(args, work):
 
 
 ALL_SORGHUM = {f"cup{k}": "sorghum" for k in range(1, 7)}
-BEST_NP2_STEP = {}    # fastest np 2 step of the default deck in this invocation (parallel study)
 
 
 def study_parallel(args, work):
@@ -340,7 +339,6 @@ def study_parallel(args, work):
         twice.append(side_by_side(Run(f"parallel_twice_a_{rep}", work, reuse=args.reuse, retention=args.retention),
                                   Run(f"parallel_twice_b_{rep}", work, reuse=args.reuse, retention=args.retention)))
     solo = runs["default", 1]
-    BEST_NP2_STEP["default"] = min(r["step_us"] for r in runs["default", 2])
     # each ratio from runs made one right after the other: the VM's speed drifts between minutes
     cap = [2 * s["loop"] / ((a["loop"] + b["loop"]) / 2) for s, (a, b) in zip(solo, twice)]
     lines = ["## One machine: np 1 against np 2 (short runs)",
@@ -420,26 +418,18 @@ def study_whole(args, work):
                      f"{'reused' if r['reused'] else 'this invocation'} |")
     dt_deck, youngs = deck_default("dt"), deck_default("youngs")
     steps = round(t / dt_deck)
-    need_us = 1e6 * (600 - (r2["wall"] - r2["loop"])) / steps   # set-up stages as they are
     radius, density = preset_value("millet", "grain_radius"), preset_value("millet", "grain_density")
     t_r = rayleigh_time(radius, density, youngs, preset_value("millet", "grain_poisson"))
+    met = r2["wall"] < 600
     lines += ["", f"Speed-up np 2 / np 1 (dehulling loop): {r1['loop'] / r2['loop']:.2f}, whole run: "
               f"{r1['wall'] / r2['wall']:.2f} (target >= 1.7). Target: under 10 minutes at np 2 "
-              f"({'met' if r2['wall'] < 600 else 'not met'}: {r2['wall'] / 60:.1f} min). "
+              f"({'met' if met else 'not met'}: {r2['wall'] / 60:.1f} min). "
               f"LIGGGHTS alone takes {bare['wall'] / 60:.1f} min for the same {steps:,} steps (loop with "
               f"the fix / alone {r2['loop'] / bare['loop']:.2f}, from runs made at different times, so "
-              "with the VM's drift in it; the overhead study measures the fix's cost side by side): "
-              "for 10 minutes in all, the "
-              f"{steps:,} steps would have to take {need_us:.0f} us each, "
-              f"{bare['step_us'] / need_us:.1f}x less than LIGGGHTS's own step on this machine"
-              + (f"; even the fastest np 2 step with the fix of the short runs above "
-                 f"({BEST_NP2_STEP['default']:.1f} us) makes {steps * BEST_NP2_STEP['default'] / 6e7:.0f} "
-                 "min of dehulling. " if "default" in BEST_NP2_STEP else ". ") +
-              "The time step cannot grow: "
-              f"dt = {dt_deck:g} s is already {dt_deck / t_r:.0%} of the Rayleigh time of millet "
-              f"({t_r * 1e6:.0f} us at the softened E = {youngs:g} Pa; DEM practice keeps dt at "
-              "10-20 % of it). "
-              "The wear acceleration below is the way to the 10 minutes."]
+              "with the VM's drift in it; the overhead study measures the fix's cost side by side). "
+              f"The deck's dt = {dt_deck:g} s is {dt_deck / t_r:.0%} of the Rayleigh time of millet "
+              f"({t_r * 1e6:.0f} us at the softened E = {youngs:g} Pa; the speed study says why)."
+              + ("" if met else " The wear acceleration below is the way to the 10 minutes.")]
     return lines, [r1, r2, bare]
 
 

@@ -795,22 +795,7 @@ def study_speed(args, work):
         lines.append(f"| {e:g} | {d:g} | {d / rayleigh_time(radius, density, e, poisson):.2f} | "
                      + " | ".join(cells) + f" | {cost:.2f} | {ref_cost / cost:.2f} |")
         # against the reference: within 0.1 pp at 60 s and within the seeds' spread
-        ok = True
-        notes = []
-        for g in grains:
-            ref_rate = mean_sd([r["numbers"][g]["rate"] for r in series[moduli[0]]])
-            rate = mean_sd([r["numbers"][g]["rate"] for r in rs])
-            ref_disk = mean_sd([r["numbers"][g]["on_disk"] for r in series[moduli[0]]])
-            disk = mean_sd([r["numbers"][g]["on_disk"] for r in rs])
-            d60 = 60 * (rate[0] - ref_rate[0])
-            spread = 2 * math.hypot(ref_disk[1], disk[1]) / math.sqrt(len(rs))
-            within = abs(d60) <= 0.1 and abs(disk[0] - ref_disk[0]) <= max(spread, 1.0)
-            ok &= within
-            ref_speed = mean_sd([r["numbers"][g]["bed_speed"] for r in series[moduli[0]]])[0]
-            speed = mean_sd([r["numbers"][g]["bed_speed"] for r in rs])[0]
-            notes.append(f"{g} {d60:+.3f} pp at 60 s, {disk[0] - ref_disk[0]:+.1f} grains on the disk, "
-                         f"bed speed {100 * (speed / ref_speed - 1):+.0f} %")
-        verdicts.append((e, ok, "; ".join(notes)))
+        verdicts.append((e,) + series_against(rs, series[moduli[0]], grains))
     lines += ["", "What the wear law is fed (it keeps the true modulus of rigidity; only the forces and "
               "the contacts come from the softened dynamics): sliding contacts at the fix's updates, "
               "their mean shear stress |F_t| / (pi a^2), and the share of the removal by grain-grain "

@@ -1,0 +1,104 @@
+"""The deck's include files and the docs, written from the model (:mod:`tadd_post.model`).
+
+:func:`files` returns every generated file's path (relative to the repository) and text;
+:func:`write` writes them, :func:`stale` lists those whose committed text differs.
+
+One module per concern: :mod:`.options` (the options' defaults, the speed presets, the
+calibration's defaults), :mod:`.checks` (the options' checks), :mod:`.cups` (the cups, their
+loop and the cup-angle rule, for the deck and for make meshes), :mod:`.outputs` (run_info.txt,
+the tables' columns, the manifest, the run folder's cleanup), :mod:`.grains` (the grain
+presets), :mod:`.docs` (docs/options.md), :mod:`.decks` (the other decks) and :mod:`.loads_h`
+(the C++ header of the loads' layout); :mod:`.text` holds what they share.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, List
+
+from .. import Model
+from ... import seeds
+from .checks import checks_in
+from .cups import (cup_angle_geo, cup_angle_in, cup_angle_mk, cups_in, each_cup_in,
+                   limits_mk)
+from .decks import (deck_checks_in, deck_columns_in, deck_files, deck_options_in,
+                    deck_out_clean_in, deck_run_info_in)
+from .docs import options_md
+from .grains import grain_defaults_in, grain_table, grains_readme, preset_checks_in
+from .loads_h import loads_layout_h
+from .options import calibration_defaults_in, options_in, speed_in, speed_presets
+from .outputs import (cup_columns_in, manifest_cup_in, manifest_grain_in, manifest_in,
+                      out_clean_in, out_refuse_in, output_columns_cup_in,
+                      output_columns_grain_in, output_columns_in, run_info_cup_in,
+                      run_info_in)
+from .text import HEADER, TABLE_BEGIN, TABLE_END, WIDTH, ModelError
+
+#: what ``tadd_post.model.generate`` offers: the writers of each file, and files/write/stale
+__all__ = ["HEADER", "TABLE_BEGIN", "TABLE_END", "WIDTH", "ModelError",
+           "calibration_defaults_in", "checks_in", "cup_angle_geo", "cup_angle_in",
+           "cup_angle_mk", "cup_columns_in", "cups_in", "deck_checks_in", "deck_columns_in",
+           "deck_files", "deck_options_in", "deck_out_clean_in", "deck_run_info_in",
+           "each_cup_in", "grain_defaults_in", "grain_table", "grains_readme", "limits_mk",
+           "loads_layout_h", "manifest_cup_in", "manifest_grain_in", "manifest_in",
+           "options_in", "options_md", "out_clean_in", "out_refuse_in",
+           "output_columns_cup_in", "output_columns_grain_in", "output_columns_in",
+           "preset_checks_in", "run_info_cup_in", "run_info_in", "speed_in", "speed_presets",
+           "files", "write", "stale"]
+
+
+def files(model: Model, root: Path, deck: str = "decks", docs: str = "docs") -> Dict[str, str]:
+    """Every generated file: its path relative to ``root`` and its text. The grains README
+    is read from ``root`` (only its table is generated)."""
+    lib = f"{deck}/lib"
+    out = {f"{lib}/options.in": options_in(model),
+           f"{lib}/cups.in": cups_in(model),
+           f"{lib}/each_cup.in": each_cup_in(model),
+           f"{lib}/seeds.in": seeds.seeds_in(model.max_cups),
+           f"{lib}/checks.in": checks_in(model),
+           f"{lib}/calibration_defaults.in": calibration_defaults_in(model),
+           f"{lib}/run_info.in": run_info_in(model),
+           f"{lib}/run_info_cup.in": run_info_cup_in(model),
+           f"{lib}/output_columns.in": output_columns_in(model),
+           f"{lib}/output_columns_cup.in": output_columns_cup_in(model),
+           f"{lib}/output_columns_grain.in": output_columns_grain_in(model),
+           f"{lib}/manifest_grain.in": manifest_grain_in(model),
+           f"{lib}/cup_columns.in": cup_columns_in(model),
+           f"{lib}/manifest.in": manifest_in(model),
+           f"{lib}/manifest_cup.in": manifest_cup_in(model),
+           f"{lib}/out_refuse.in": out_refuse_in(model),
+           f"{lib}/out_clean.in": out_clean_in(model),
+           f"{lib}/grain_defaults.in": grain_defaults_in(model),
+           f"{lib}/preset_checks.in": preset_checks_in(model),
+           f"{docs}/options.md": options_md(model),
+           f"{lib}/cup_angle.in": cup_angle_in(model),
+           "meshes/limits.mk": limits_mk(model),
+           "meshes/cup_angle.mk": cup_angle_mk(model),
+           "meshes/cup_angle.geo": cup_angle_geo(model),
+           "fix_abrasion/loads_layout.h": loads_layout_h(model)}
+    for preset in speed_presets(model):
+        out[f"{lib}/speed_{preset}.in"] = speed_in(model, preset)
+    for d in model.decks.values():
+        out.update(deck_files(d, deck))
+    readme = f"{deck}/grains/README.md"
+    path = Path(root) / readme
+    if path.is_file():
+        out[readme] = grains_readme(model, path.read_text(), readme)
+    return out
+
+
+def write(model: Model, root: Path, **kw) -> List[str]:
+    """Write the generated files under ``root``; returns those that changed."""
+    changed = []
+    for rel, text in files(model, root, **kw).items():
+        path = Path(root) / rel
+        if not path.is_file() or path.read_text() != text:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+            changed.append(rel)
+    return changed
+
+
+def stale(model: Model, root: Path, **kw) -> List[str]:
+    """The generated files whose text under ``root`` differs from the model's."""
+    return [rel for rel, text in files(model, root, **kw).items()
+            if not (Path(root) / rel).is_file() or (Path(root) / rel).read_text() != text]

@@ -1,44 +1,22 @@
-"""``tadd-post run``: one run of ``decks/in.tadd`` from start to report, as a user wants it.
-
-- the options are checked before anything starts: their names against the deck's options
-  (:func:`tadd_post.deck.options`; a misspelled ``-var retension 5`` would otherwise be ignored
-  by LIGGGHTS and the run go on with the default), their values by the deck's own checks
-  (``-var check_only 1``: the deck stops after its checks, having written nothing);
-- a fresh output folder, ``runs/<name>-<date>-<time>``, unless ``--out`` names one (a folder
-  holding a run is refused by the deck unless ``--overwrite``);
-- the command line of :mod:`tadd_post.launch` (the one sweeps, bench and the tests use);
-- a progress bar through the deck's four stages (generation, consolidation, spin-up,
-  dehulling) read from the LIGGGHTS screen output: simulated seconds done, % removed so far,
-  wall time and an estimate of the time left;
-- the screen output kept in ``OUT/screen.txt``, then the report (:mod:`tadd_post.report`);
-- Ctrl-C, SIGTERM (``kill PID``) and SIGHUP (a closed terminal) stop the run, mpirun and
-  LIGGGHTS (their own process group), and say where the unfinished run stays; exit status
-  128 + the signal.
-"""
+"""The progress of a run through the deck's four stages, read from the LIGGGHTS screen output
+(:class:`Progress`, :func:`plan_of`), and the following of the run's output to its end
+(:func:`follow`)."""
 
 from __future__ import annotations
 
-import datetime as _dt
-import difflib
 import math
 import os
 import re
-import signal
 import subprocess
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Dict, List, Mapping, Optional, Sequence, TextIO, Tuple
 
-from . import deck, launch, paths
-from .errors import TaddPostError
+from .. import deck
+from .options import OptionError
 
-#: the screen output of a run, kept in its folder
-SCREEN = "screen.txt"
-#: options the front end sets itself
-RESERVED = {"out": "use --out DIR (or --name)", "overwrite": "use --overwrite",
-            "check_only": "set by tadd-post run to check the options"}
+
 STAGES = ("generation", "consolidation", "spin-up", "dehulling")
 _STAGE_LINE = re.compile(r"^=== Stage (\d)/4")
 #: the options the progress needs (each an option of the model)
@@ -55,107 +33,6 @@ STAGE_WHAT = {1: "the grains are placed in the cups",
 REDRAW_S = 2.0
 #: fewest steps between two thermo rows from which the speed (and the ETA) is told
 MIN_RATE_STEPS = 100
-
-
-class OptionError(TaddPostError):
-    """A -var option of the deck that does not exist, is given twice or is reserved."""
-
-
-def parse_assignments(pairs: Sequence[Tuple[str, str]], words: Sequence[str]) -> Dict[str, str]:
-    """``-var NAME VALUE`` pairs and ``NAME=VALUE`` words as one dict; a name given twice is an
-    error (LIGGGHTS would keep the first and drop the second without a word)."""
-    out: Dict[str, str] = {}
-    items = list(pairs)
-    for w in words:
-        name, eq, value = w.partition("=")
-        if not eq or not name:
-            raise OptionError(f"{w!r}: expected NAME=VALUE (or -var NAME VALUE)")
-        items.append((name, value))
-    for name, value in items:
-        if name in out:
-            raise OptionError(f"-var {name} given twice ({out[name]} and {value})")
-        out[name] = value
-    return out
-
-
-def check_names(variables: Mapping[str, str], options: Mapping[str, object],
-                deck_path: Path) -> None:
-    """Every name must be an option of the deck; the error suggests the closest ones."""
-    for name in variables:
-        if name in RESERVED:
-            raise OptionError(f"-var {name}: {RESERVED[name]}")
-        if name not in options:
-            close = difflib.get_close_matches(name, list(options), n=3, cutoff=0.6)
-            hint = f"; did you mean {' or '.join(close)}?" if close else \
-                "; 'tadd-post run --list' shows them all"
-            raise OptionError(f"-var {name}: {deck_path.name} has no such option{hint}")
-
-
-_CUP_OPTION = re.compile(r"cup\d+")
-
-
-def check_grains(variables: Mapping[str, str], deck_path: Path) -> None:
-    """A cup's grain must be a preset of the deck (``decks/grains/NAME.in``, or of the
-    ``deck_dir`` given) or empty; the error suggests the closest names (the deck's own check
-    names the missing file only)."""
-    folder = Path(variables["deck_dir"]) if "deck_dir" in variables else Path(deck_path).parent
-    known = None
-    for name, value in variables.items():
-        if not _CUP_OPTION.fullmatch(name) or value == deck.EMPTY:
-            continue
-        known = deck.grains(folder / deck_path.name) if known is None else known
-        if value not in known:
-            raise OptionError(f"-var {name}: unknown grain {value}: there is no preset "
-                              f"{folder.name}/grains/{value}.in{deck.grain_hint(value, known)}")
-
-
-def fresh_out_dir(runs_dir: Path, name: str, now: Optional[_dt.datetime] = None) -> Path:
-    """``runs_dir/<name>-<YYYYmmdd-HHMMSS>``, with -2, -3 ... if that exists already."""
-    if not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]*", name):
-        raise OptionError(f"--name {name!r}: letters, digits, '_', '.' and '-' only")
-    stamp = (now or _dt.datetime.now()).strftime("%Y%m%d-%H%M%S")
-    out = runs_dir / f"{name}-{stamp}"
-    k = 2
-    while out.exists():
-        out = runs_dir / f"{name}-{stamp}-{k}"
-        k += 1
-    return out
-
-
-def check_values(deck_path: Path, out: Path, variables: Mapping[str, str], overwrite: bool,
-                 cwd: Path, launcher: Path = launch.LAUNCHER,
-                 replace_hint: str = "") -> None:
-    """Run the deck's own checks of every option (and of the out folder) and nothing else:
-    ``-var check_only 1`` makes it stop before it writes anything. A folder holding a run is
-    refused in tadd-post's words (:func:`tadd_post_words`, ``replace_hint``: what the command
-    offers instead, default :data:`REPLACE_HINT`)."""
-    replace_hint = replace_hint or REPLACE_HINT
-    extra = dict(variables, check_only=1, overwrite=int(overwrite))
-    cmd = launch.deck_command(deck_path, out, extra, launcher)
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace",
-                          stdin=subprocess.DEVNULL)
-    errors = [l.strip() for l in (proc.stdout + proc.stderr).splitlines()
-              if l.startswith("ERROR")]
-    if proc.returncode != 0 or errors:
-        msg = errors[0] if errors else (proc.stdout + proc.stderr).strip()[-500:]
-        raise OptionError(tadd_post_words(re.sub(r"^ERROR: | \([^()]*\.cpp:\d+\)$", "", msg),
-                                          replace_hint))
-
-
-#: the deck's words for the output folder (decks/lib/out_refuse.in), for a direct deck run
-_DECK_OUT_REFUSED = re.compile(r"^-var out (\S+) holds a previous run \(([^)]*)\): give another "
-                               r"-var out, or -var overwrite 1 to replace it$")
-#: what tadd-post run offers instead of -var overwrite 1
-REPLACE_HINT = "give another --out (or --name for a fresh folder), or --overwrite to replace it"
-
-
-def tadd_post_words(message: str, replace_hint: str = REPLACE_HINT) -> str:
-    """The deck's refusal of a folder holding a run, in the words of tadd-post's options (its
-    -var out and -var overwrite are set by tadd-post from --out and --overwrite)."""
-    m = _DECK_OUT_REFUSED.match(message)
-    if not m:
-        return message
-    return f"--out {m.group(1)} holds a previous run ({m.group(2)}): {replace_hint}"
 
 
 def _fmt_wall(seconds: float) -> str:
@@ -422,143 +299,3 @@ def follow(proc: subprocess.Popen, progress: Progress, screen: List[str], stream
         stream.flush()
     if tty:
         stream.write("\n")
-
-
-# --- stopping a run ------------------------------------------------------------------------
-#: the signals that stop tadd-post run as Ctrl-C does: a ``kill PID`` and a closed terminal.
-#: mpirun runs in a session of its own (so that Ctrl-C reaches tadd-post only and the run is
-#: stopped in order), hence tadd-post passes them on: else mpirun and LIGGGHTS run on alone.
-STOP_SIGNALS = (signal.SIGTERM, signal.SIGHUP)
-#: exit status of a run stopped by Ctrl-C, SIGTERM or SIGHUP (128 + the signal)
-STOPPED_RC = tuple(128 + s for s in (signal.SIGINT,) + STOP_SIGNALS)
-#: seconds LIGGGHTS gets to end on SIGTERM before its process group is killed
-STOP_GRACE_S = 20.0
-
-
-class Stopped(Exception):
-    """tadd-post received SIGTERM or SIGHUP while a run was going on."""
-
-    def __init__(self, signum: int):
-        super().__init__(signal.Signals(signum).name)
-        self.signum = signum
-
-
-def _raise_stopped(signum, frame):
-    raise Stopped(signum)
-
-
-def _catch_stop_signals() -> Dict[int, object]:
-    """SIGTERM and SIGHUP raise :class:`Stopped` in the main thread (elsewhere Python cannot
-    set handlers: nothing is changed)."""
-    import threading
-    if threading.current_thread() is not threading.main_thread():
-        return {}
-    return {s: signal.signal(s, _raise_stopped) for s in STOP_SIGNALS}
-
-
-def _ignore_stop_signals() -> None:
-    import threading
-    if threading.current_thread() is threading.main_thread():
-        for s in (signal.SIGINT,) + STOP_SIGNALS:
-            signal.signal(s, signal.SIG_IGN)
-
-
-def _restore_signals(old: Mapping[int, object]) -> None:
-    import threading
-    if threading.current_thread() is not threading.main_thread():
-        return
-    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
-    for s, handler in old.items():
-        signal.signal(s, handler)
-
-
-def stop_run(proc: subprocess.Popen, grace_s: float = STOP_GRACE_S) -> None:
-    """SIGTERM to the run's process group (mpirun and LIGGGHTS), SIGKILL after ``grace_s``."""
-    try:
-        os.killpg(proc.pid, signal.SIGTERM)
-    except ProcessLookupError:
-        pass
-    try:
-        proc.wait(timeout=grace_s)
-    except subprocess.TimeoutExpired:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-        proc.wait()
-
-
-def _say(stream: TextIO, text: str) -> None:
-    """Write to the user's terminal, which a SIGHUP may have closed."""
-    try:
-        stream.write(text)
-        stream.flush()
-    except (OSError, ValueError):
-        pass
-
-
-def run(variables: Mapping[str, str], out: Optional[Path] = None, name: str = "tadd",
-        runs_dir: Path = Path("runs"), np: int = 1, mpirun: Optional[str] = None,
-        overwrite: bool = False, deck_path: Path = deck.DECK, dry_run: bool = False,
-        stream: TextIO = sys.stdout, tty: Optional[bool] = None,
-        launcher: Path = launch.LAUNCHER, replace_hint: str = "") -> Tuple[int, Path]:
-    """Check, launch and follow one run; returns (exit status, output folder).
-    ``replace_hint``: what to say of an ``out`` holding a run (:func:`check_values`)."""
-    deck_path = Path(deck_path).resolve()
-    options = deck.options(deck_path)
-    check_names(variables, options, deck_path)
-    check_grains(variables, deck_path)
-    plan = plan_of(options, variables, deck_path)
-    variables = dict(variables)
-    for key in ("deck_dir", "mesh_dir"):  # the deck runs in the source tree: paths made absolute
-        if key in variables and not os.path.isabs(variables[key]):
-            variables[key] = str(Path(variables[key]).resolve())
-    out = Path(out) if out is not None else fresh_out_dir(Path(runs_dir), name)
-    out = out.resolve()
-    cwd = deck.SOURCE_ROOT
-    # an installed package (meshes in $TADD_BUILD_DIR) or a deck of its own folder: the folders
-    # the deck's relative defaults would miss are given
-    defaults = {k: options[k].default for k in ("deck_dir", "mesh_dir")
-                if k in options and k not in variables}
-    variables.update(paths.run_dirs(deck_path, cwd, defaults))
-    launch.check_launcher(launcher, Path(variables.get("mesh_dir", launch.MESH_DIR)))
-    check_values(deck_path, out, variables, overwrite, cwd, launcher, replace_hint)
-    if overwrite:
-        variables["overwrite"] = "1"
-    cmd = launch.command(deck_path, out, variables, np=np, mpirun=mpirun, launcher=launcher)
-    if dry_run:
-        stream.write(launch.shell_text(cmd) + "\n")
-        return 0, out
-    stream.write(f"run: {launch.shell_text(cmd)}\noutput: {out}\n")
-    stream.flush()
-    tty = stream.isatty() if tty is None else tty
-    cups = {int(n[3:]): variables.get(n, o.default) for n, o in options.items()
-            if _CUP_OPTION.fullmatch(n)}
-    progress, screen = Progress(plan, grains=deck.run_grains(cups)), []
-    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                            stdin=subprocess.DEVNULL, text=True, errors="replace", bufsize=1,
-                            start_new_session=True)
-    old_handlers = _catch_stop_signals()
-    try:
-        follow(proc, progress, screen, stream, tty)
-        rc = proc.wait()
-    except (KeyboardInterrupt, Stopped) as exc:
-        signum = exc.signum if isinstance(exc, Stopped) else signal.SIGINT
-        _ignore_stop_signals()          # a second signal must not cut the stopping short
-        stop_run(proc)
-        said = "interrupted" if signum == signal.SIGINT else \
-            f"stopped by {signal.Signals(signum).name}"
-        _say(stream, f"\n{said}: the unfinished run stays in {out}; 'tadd-post report "
-                     f"{out}' reports what it reached\n")
-        rc = 128 + signum
-    finally:
-        _restore_signals(old_handlers)
-        if out.is_dir():
-            (out / SCREEN).write_text("".join(screen))
-    if rc != 0 and rc not in STOPPED_RC:
-        tail = "".join(screen[-15:])
-        stream.write(f"LIGGGHTS stopped with exit status {rc}; last lines:\n{tail}")
-    elif rc == 0:
-        stream.write(f"done in {_fmt_wall(progress.clock() - progress.t0)}: {out}\n")
-    return rc, out

@@ -30,7 +30,9 @@ the deck folder, ``DIR/deck``, made when the sweep first runs.
 
 The package, one job per module:
 
-- :mod:`.spec`: the sweep file, its cases, and the folders of a sweep (:func:`.spec.rep_dir`);
+- :mod:`.spec`: the sweep file, its cases and their options; :mod:`.parameters`: the
+  parameters a sweep may vary, their value lists and units; :mod:`.folders`: the folders of a
+  sweep (:func:`.folders.rep_dir`); :mod:`.errors`: the errors they raise;
 - :mod:`.runner`: scheduling, lock, signals, resume (no pandas, no matplotlib);
 - :mod:`.results`: the runs' rates as a tidy table (rate of material removal = slope ``a`` of
   eq 20, ``Y = a t + b``, over the dehulling), the state of every run;

@@ -19,7 +19,7 @@ from .. import analysis, experiments
 from ..errors import AnalysisError, ExperimentDataError
 from ..experiments import Column
 from .results import case_means
-from .spec import PARAMETERS, RAD_PER_RPM, Parameter
+from .parameters import PARAMETERS, RAD_PER_RPM, Parameter
 
 SWEEP_FITS_FILE = "sweep_fits.csv"
 COEFFICIENTS = ("b0", "b1", "c3", "c2", "c1", "c0")

@@ -13,7 +13,9 @@ import pandas as pd
 from .fits import fit_predict, fit_table, paper_fit, paper_predict, paper_units_table, ratio_table
 from .results import case_means, collect
 from .runner import _now
-from .spec import PARAMETERS, SweepError, read_plan
+from .errors import SweepError
+from .folders import read_plan
+from .parameters import PARAMETERS
 
 
 def plot_parameter(table: pd.DataFrame, fits: pd.DataFrame, parameter: str, path) -> Path:

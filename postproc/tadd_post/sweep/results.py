@@ -14,7 +14,9 @@ import pandas as pd
 from .. import analysis, readers
 from ..errors import FileFormatError, TaddPostError
 from ..runs import Run
-from .spec import FAILED, PARAMETERS, RUNNING, SweepError, read_marker, read_plan, rep_dir
+from .errors import SweepError
+from .folders import FAILED, RUNNING, read_marker, read_plan, rep_dir
+from .parameters import PARAMETERS
 
 
 def check_complete(rep: Path, retention: float, output_every: float) -> Tuple[bool, str, dict]:

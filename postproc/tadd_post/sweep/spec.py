@@ -1,19 +1,17 @@
-"""The sweep file (TOML, or YAML with PyYAML) and the folders of a sweep: what is run, where.
+"""The sweep file (TOML, or YAML with PyYAML): what is run, and with which options.
 
 Pandas-free, like :mod:`.runner`: reading a sweep file and planning its runs needs neither
 pandas nor matplotlib. The format is described in :mod:`tadd_post.sweep` and sweeps/README.md.
 
-Folders (:func:`rep_dir` builds them, nothing else does)::
-
-    DIR/sweep.json                  the plan: every case, its options, the sweep file's text
-    DIR/deck/                       the sweep's own copy of the deck folder
-    DIR/case_<name>/rep_<seed>/     one run: the deck's out folder, with done.json when finished
+One module per concern: :mod:`.parameters` (the parameters a sweep may vary, their value lists
+and units), :mod:`.folders` (the folders of a sweep, :func:`.folders.rep_dir`), :mod:`.errors`
+(the errors all of them raise); the sweep file, its cases and their options are here. Every
+name is importable from ``tadd_post.sweep.spec``.
 """
 
 from __future__ import annotations
 
 import importlib
-import json
 import math
 import re
 from dataclasses import dataclass
@@ -21,105 +19,24 @@ from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
 from .. import deck as deck_contract
-from .. import model as _model
 from .. import paths
-from ..errors import FileFormatError, TaddPostError
+from ..errors import TaddPostError
+from .errors import SweepError, SweepFileError
+from .folders import (FAILED, LOCK_FILE, MARKER, PLAN_FILE, RUNNING, SCREEN, read_marker,
+                      read_plan, rep_dir, value_tag)
+from .parameters import (PARAMETERS, RAD_PER_RPM, RESERVED_VARS, Parameter, _integer, _number,
+                         _values, deck_value, reserved)
+
+__all__ = ["MAX_SEED", "TOP_KEYS", "Case", "Sweep", "load_sweep", "make_cases", "case_vars",
+           "deck_defaults", "deck_options", "effective_options", "SweepError", "SweepFileError",
+           "FAILED", "LOCK_FILE", "MARKER", "PLAN_FILE", "RUNNING", "SCREEN", "read_marker",
+           "read_plan", "rep_dir", "value_tag", "PARAMETERS", "RAD_PER_RPM", "RESERVED_VARS",
+           "Parameter", "deck_value", "reserved"]
 
 MAX_SEED = 20
-PLAN_FILE = "sweep.json"
-LOCK_FILE = ".sweep.lock"
-MARKER = "done.json"
-FAILED = "failed.json"
-RUNNING = "running.json"
-SCREEN = "screen.txt"
-
-
-class SweepFileError(FileFormatError):
-    """A sweep file is not valid: the message names the file and the offending key."""
-
-
-class SweepError(TaddPostError):
-    """A sweep cannot be run or reported (busy folder, changed cases, nothing finished...)."""
-
-
-
-# --------------------------------------------------------------------------------------------
-# the parameters a sweep may vary
-# --------------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class Parameter:
-    key: str            # name in the sweep file
-    var: str            # the deck's -var (and the parameter of data/experiments/sweep_fits.csv)
-    given_unit: Optional[str]   # unit of the values in the file; None: the deck option's
-    to_deck: float      # deck value = file value * to_deck
-    label: str          # axis label
-    fit_unit: str       # unit of x in the paper's fit
-    to_fit: float       # fit x = file value * to_fit
-    form: str           # "ln_linear", "cubic" or "linear"
-
-    @property
-    def unit(self) -> str:
-        """The unit of the values in the file: the one given, else the deck option's (the
-        model's, read when used)."""
-        if self.given_unit is not None:
-            return self.given_unit
-        return _model.default().options[self.var].unit or "-"
-
-
-RAD_PER_RPM = 2.0 * math.pi / 60.0
-
-def _parameter(key: str, var: str, label: str, fit_unit: str, to_fit: float, form: str,
-               unit: Optional[str] = None, to_deck: float = 1.0) -> Parameter:
-    """A parameter of the sweep file; its values are in the deck option's own unit (the model's)
-    unless it gives another with its factor to the deck's."""
-    return Parameter(key, var, unit, to_deck, label, fit_unit, to_fit, form)
-
-
-PARAMETERS: Dict[str, Parameter] = {p.key: p for p in (
-    _parameter("shear_modulus_mpa", "shear_modulus", "modulus of rigidity G (MPa)", "MPa", 1.0,
-               "ln_linear", unit="MPa", to_deck=1e6),
-    _parameter("shear_modulus", "shear_modulus", "modulus of rigidity G (MPa)", "MPa", 1e-6,
-               "ln_linear"),
-    _parameter("rpm", "rpm", "disk speed (rpm)", "rad/s", RAD_PER_RPM, "cubic"),
-    _parameter("disk_friction", "disk_friction", "grain-disk friction mu", "-", 1.0, "ln_linear"),
-    _parameter("retention", "retention", "retention time (s)", "s", 1.0, "linear"),
-    # not studied by the paper: the hull model and the sample, fitted by a line only
-    _parameter("hull", "hull", "hull mass fraction", "-", 1.0, "linear"),
-    _parameter("endosperm", "endosperm", "removal multiplier under the hull", "-", 1.0, "linear"),
-    _parameter("sample_mass", "sample_mass", "sample mass per cup (g)", "g", 1.0, "linear"),
-)}
-#: the deck's options set by the sweep itself: not allowed under [fixed] (and every cupK:
-#: :func:`reserved`)
-RESERVED_VARS = {"out", "seed", "deck_dir", "mesh_dir", "overwrite", "check_only"}
-_CUP_VAR = re.compile(r"cup\d+")
-
-
-def reserved(var: str) -> bool:
-    """Whether the sweep sets the deck option ``var`` itself (the cups by grain and cups)."""
-    return var in RESERVED_VARS or bool(_CUP_VAR.fullmatch(var))
 TOP_KEYS = {"name", "deck", "launcher", "mesh_dir", "mpirun", "np", "jobs", "grain", "grains",
             "cups", "replicates", "seeds", "retention", "vary", "fixed"}
 
-
-def deck_value(v: float) -> str:
-    """A number as a -var value: integers without a decimal point, else Python's shortest repr."""
-    v = float(v)
-    if v.is_integer() and abs(v) < 1e15:
-        return str(int(v))
-    return repr(v)
-
-
-def value_tag(v: float) -> str:
-    """A number as part of a folder name: 1500, 0.55, 2e9."""
-    s = f"{float(v):.6g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
-    return s
-
-
-
-# --------------------------------------------------------------------------------------------
-# the sweep file
-# --------------------------------------------------------------------------------------------
 
 @dataclass
 class Case:
@@ -236,59 +153,6 @@ def effective_options(deck: Path, grain: str, vars_: Dict[str, str]) -> Dict[str
         except ValueError:
             pass
     return {k: _norm(v) for k, v in eff.items()}
-
-
-def _number(path: Path, where: str, v, positive: bool = True) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise SweepFileError(path, f"{where}: expected a number, found {v!r}")
-    v = float(v)
-    if not math.isfinite(v) or (positive and v <= 0):
-        raise SweepFileError(path, f"{where}: expected a positive number, found {v!r}")
-    return v
-
-
-def _integer(path: Path, where: str, v, lo: int, hi: Optional[int] = None) -> int:
-    if isinstance(v, bool) or not isinstance(v, int) or v < lo or (hi is not None and v > hi):
-        rng = f"{lo}..{hi}" if hi is not None else f">= {lo}"
-        raise SweepFileError(path, f"{where}: expected an integer {rng}, found {v!r}")
-    return v
-
-
-def _values(path: Path, key: str, spec) -> List[float]:
-    """A list of numbers, or {from, to, count} (evenly spaced) or {from, to, step}."""
-    where = f"vary.{key}"
-    if isinstance(spec, dict):
-        unknown = set(spec) - {"from", "to", "count", "step"}
-        if unknown or "from" not in spec or "to" not in spec or \
-                (("count" in spec) == ("step" in spec)):
-            raise SweepFileError(path, f"{where}: a range is {{from = A, to = B, count = N}} or "
-                                       f"{{from = A, to = B, step = D}}, found {spec!r}")
-        a = _number(path, f"{where}.from", spec["from"], positive=False)
-        b = _number(path, f"{where}.to", spec["to"], positive=False)
-        if "count" in spec:
-            n = _integer(path, f"{where}.count", spec["count"], 1)
-            values = [a + (b - a) * k / (n - 1) for k in range(n)] if n > 1 else [a]
-        else:
-            d = _number(path, f"{where}.step", spec["step"])
-            n = int(math.floor((b - a) / d + 1e-9)) + 1
-            if n < 1:
-                raise SweepFileError(path, f"{where}: 'to' ({b:g}) is below 'from' ({a:g})")
-            values = [a + k * d for k in range(n)]
-        values = [float(f"{v:.12g}") for v in values]
-    elif isinstance(spec, list):
-        values = [_number(path, f"{where}[{k}]", v, positive=False) for k, v in enumerate(spec)]
-    else:
-        values = [_number(path, where, spec, positive=False)]
-    if not values:
-        raise SweepFileError(path, f"{where}: no values (an empty list): give at least one")
-    for v in values:
-        if v <= 0:
-            hint = " (0 means 'Table 1' in the deck: leave the parameter out instead)" \
-                if key in ("shear_modulus", "shear_modulus_mpa", "disk_friction") else ""
-            raise SweepFileError(path, f"{where}: every value must be > 0, found {v:g}{hint}")
-    if len(set(values)) != len(values):
-        raise SweepFileError(path, f"{where}: a value is given twice: {values}")
-    return values
 
 
 def load_sweep(path, deck_check: bool = True) -> Sweep:
@@ -530,44 +394,9 @@ def make_cases(sweep: Sweep) -> List[Case]:
     return cases
 
 
-
-# --------------------------------------------------------------------------------------------
-# the folders of a sweep
-# --------------------------------------------------------------------------------------------
-
-def rep_dir(out_dir, case_name: str, seed: int) -> Path:
-    """The folder of one run: ``DIR/case_<name>/rep_<seed>`` (the one place that says so)."""
-    return Path(out_dir) / f"case_{case_name}" / f"rep_{seed}"
-
-
 def case_vars(sweep: Sweep, case: Case, seed: int) -> Dict[str, str]:
     v = {"deck_dir": str(sweep.run_deck_dir or sweep.deck_dir), "mesh_dir": str(sweep.mesh_dir)}
     v.update(case.vars)
     v["seed"] = str(seed)
     return v
-
-
-
-def read_marker(rep: Path) -> Optional[dict]:
-    """The rep's done.json if it is valid (parses, exit status 0), else None."""
-    try:
-        m = json.loads((Path(rep) / MARKER).read_text())
-    except (OSError, ValueError):
-        return None
-    if not isinstance(m, dict) or m.get("exit_status") != 0 or "vars" not in m:
-        return None
-    return m
-
-
-
-def read_plan(out_dir) -> dict:
-    path = Path(out_dir) / PLAN_FILE
-    try:
-        plan = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise SweepError(f"{out_dir}: no {PLAN_FILE}: not a sweep folder (written by "
-                         "'tadd-post sweep run')") from None
-    except ValueError as exc:
-        raise FileFormatError(path, f"does not parse as JSON: {exc}") from None
-    return plan
 

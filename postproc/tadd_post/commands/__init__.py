@@ -16,6 +16,7 @@ SUBCOMMANDS = {
     "sweep": "parameter sweeps (figures 4-6): run a sweep file, resume it, report rates and fits",
     "grain": "a grain of your own from a lab's values: grain new NAME writes decks/grains/NAME.in",
     "predict": "grain X at disk speed Y: how long to remove Z %, with its uncertainty and the curve",
+    "kernel-state": "each kernel's demand from a short window, carried by Monte Carlo to any time",
 }
 
 

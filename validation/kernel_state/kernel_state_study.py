@@ -60,26 +60,32 @@ def run_params(run: Run):
 
 
 def dem_cups(runs, kind, times):
-    """Per run, cup and time of TIMES: % removed (mass-weighted) and % dehulled of the DEM;
-    and the hull left per kernel at the last time."""
+    """Per run, cup and time of ``times``: % removed (mass-weighted) and % dehulled of the DEM,
+    each cup's values at its dumps interpolated linearly to the time (a run's dumps fall on
+    its own clock, e.g. 59.5 s; the last time is the run's end, grains_final.txt); and the
+    hull left per kernel at the last time."""
     rows, hulls = [], []
     for run in runs:
         _, hull = run_params(run)
         g = run.grain_removal(snapshots=True)
-        for t in times:
-            d = g[np.abs(g["t_s"] - t) < 1e-6]
-            if d.empty:
-                continue
-            for (cup, grain), c in d.groupby(["cup", "grain"]):
-                m0 = c["initial_mass_kg"].to_numpy(float)
-                h = hull[grain]
+        for (cup, grain), c in g.groupby(["cup", "grain"]):
+            h = hull[grain]
+            per_t = []
+            for t, ct in c.groupby("t_s"):
+                m0 = ct["initial_mass_kg"].to_numpy(float)
+                per_t.append((t, float(np.sum(ct["pct_removed"] * m0) / m0.sum()),
+                              float(100.0 * np.mean(ct["hull_left_pct"]
+                                                    <= 100.0 * DEHULLED_TOL * h + 1e-12))))
+            tt, pr, pd_ = (np.array(x) for x in zip(*per_t))
+            for t in times:
+                if not tt[0] - 1e-6 <= t <= tt[-1] + 1e-6:
+                    continue
                 rows.append({"kind": kind, "run": str(run.run_dir), "cup": int(cup),
-                             "grain": grain, "t_s": t,
-                             "pct_removed": float(np.sum(c["pct_removed"] * m0) / m0.sum()),
-                             "pct_dehulled": float(100.0 * np.mean(
-                                 c["hull_left_pct"] <= 100.0 * DEHULLED_TOL * h + 1e-12))})
-                if t == times[-1]:
-                    hulls.append(c[["grain", "hull_left_pct"]].assign(kind=kind))
+                             "grain": grain, "t_s": t, "pct_removed": float(np.interp(t, tt, pr)),
+                             "pct_dehulled": float(np.interp(t, tt, pd_))})
+            end = c[np.abs(c["t_s"] - times[-1]) < 1e-6]
+            if len(end):
+                hulls.append(end[["grain", "hull_left_pct"]].assign(kind=kind))
     return pd.DataFrame(rows), (pd.concat(hulls, ignore_index=True) if hulls else None)
 
 
@@ -101,12 +107,12 @@ def ks(a, b):
                                - np.searchsorted(b, x, side="right") / len(b))))
 
 
-def dem_diagnostics(full, states):
+def dem_diagnostics(runs, states):
     """The full DEM's own terms: each grain's mean demand rate per 30 s against the window's
     (the bed's evolution and the shrinking together), and the spread of its kernels' demand
     (sd of demand / cup mean) against the model's P + 2 K / t."""
     rows = []
-    for run in full:
+    for kind, run in runs:
         dem = grain_demand(run)
         for grain, d in dem.groupby("grain"):
             st = states[grain]
@@ -118,12 +124,35 @@ def dem_diagnostics(full, states):
                     prev = tt[tt < t].max()
                     cc = c[np.isclose(c["t_s"], t)]
                     rel = cc["demand"] / cc["demand"].mean()
-                    rows.append({"run": str(run.run_dir), "grain": grain, "cup": int(cup),
+                    rows.append({"kind": kind, "run": str(run.run_dir), "grain": grain,
+                                 "cup": int(cup),
                                  "t_s": t, "rate_rel_window": float(
                                      (m[t] - m[prev]) / (t - prev) / mu_w),
                                  "demand_sd_rel": float(rel.std(ddof=1)),
                                  "model_sd_rel": float(np.sqrt(st.persistent_var
                                                                + 2 * st.diffusion / t))})
+    return pd.DataFrame(rows)
+
+
+def acceleration(cups, runs):
+    """The accelerated runs against the unaccelerated one of the same seed: per grain and time
+    the difference of the cups' mean % removed and % dehulled (x4 - x1)."""
+    seed = {str(r.run_dir): r.info.extra.get("seed") for r in runs}
+    c = cups.assign(seed=cups["run"].map(seed))
+    m = c.groupby(["kind", "seed", "grain", "t_s"])[["pct_removed", "pct_dehulled"]].mean()
+    rows = []
+    if "full" not in m.index.get_level_values(0) or \
+            "accelerated" not in m.index.get_level_values(0):
+        return pd.DataFrame(rows)
+    full, acc = m.loc["full"], m.loc["accelerated"]
+    for key in full.index.intersection(acc.index):
+        rows.append({"seed": key[0], "grain": key[1], "t_s": key[2],
+                     "x1_removed": full.loc[key, "pct_removed"],
+                     "x4_removed": acc.loc[key, "pct_removed"],
+                     "diff_removed": acc.loc[key, "pct_removed"] - full.loc[key, "pct_removed"],
+                     "x1_dehulled": full.loc[key, "pct_dehulled"],
+                     "x4_dehulled": acc.loc[key, "pct_dehulled"],
+                     "diff_dehulled": acc.loc[key, "pct_dehulled"] - full.loc[key, "pct_dehulled"]})
     return pd.DataFrame(rows)
 
 
@@ -211,9 +240,12 @@ def main(argv=None):
     terms["diff_removed"] = terms["model_removed"] - terms["dem_removed"]
     terms["diff_dehulled"] = terms["model_dehulled"] - terms["dem_dehulled"]
     terms.to_csv(out / "terms.csv", index=False, float_format="%.5g")
-    diag = dem_diagnostics(full, states)
+    diag = dem_diagnostics([("full", r) for r in full] + [("accelerated", r) for r in acc],
+                           states)
     diag.to_csv(out / "dem_diagnostics.csv", index=False, float_format="%.5g")
     dem.to_csv(out / "dem.csv", index=False, float_format="%.5g")
+    acceleration(pd.concat([c[0] for c in cups], ignore_index=True), full + acc).to_csv(
+        out / "acceleration.csv", index=False, float_format="%.5g")
     write_md(out / "results.md", res, ksd, dem, ref_kind, TIMES[-1])
     plot(out / "kernel_state.png", pd.concat(curves, ignore_index=True),
          pd.concat([c[0] for c in cups], ignore_index=True))

@@ -32,6 +32,7 @@ from tadd_post.runs import Run                        # noqa: E402
 WINDOWS = (5.0, 10.0, 15.0)
 TIMES = (60.0, 120.0, 240.0)
 GRAINS = ("sorghum", "millet")
+WINDOW_LAST = WINDOWS[-1]
 
 
 def get_parser():
@@ -177,6 +178,9 @@ def main(argv=None):
     win_all = window_demand(windows)
     rows, hull_rows, states, curves = [], [], {}, []
     terms_times = TIMES
+    model_hulls = {}
+    global WINDOW_LAST
+    WINDOW_LAST = WINDOWS[-1]
     for T in WINDOWS:
         win = win_all[win_all["t_s"] <= T + 1e-9]
         for grain in GRAINS:
@@ -189,6 +193,8 @@ def main(argv=None):
             m = res["mean"].set_index("t_s")
             curves.append(res["mean"].assign(grain=grain, window_s=T))
             model_hull = res["hull_left"]["hull_left_pct"].to_numpy(float)
+            if T == WINDOWS[-1]:
+                model_hulls[grain] = model_hull
             for kind in dem["kind"].unique():
                 dh = dem_hull[(dem_hull["grain"] == grain) & (dem_hull["kind"] == kind)]
                 hull_rows.append({"grain": grain, "window_s": T, "against": kind,
@@ -248,7 +254,7 @@ def main(argv=None):
         out / "acceleration.csv", index=False, float_format="%.5g")
     write_md(out / "results.md", res, ksd, dem, ref_kind, TIMES[-1])
     plot(out / "kernel_state.png", pd.concat(curves, ignore_index=True),
-         pd.concat([c[0] for c in cups], ignore_index=True))
+         pd.concat([c[0] for c in cups], ignore_index=True), model_hulls, dem_hull, TIMES[-1])
     print((out / "results.md").read_text())
     return 0
 
@@ -273,12 +279,28 @@ def write_md(path, res, ksd, dem, ref_kind, t_end):
     Path(path).write_text("\n".join(lines) + "\n")
 
 
-def plot(path, curves, cups):
+def plot(path, curves, cups, model_hulls, dem_hull, t_end):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for ax, grain in zip(axes, GRAINS):
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    for ax, grain in zip(axes[1], GRAINS):
+        for label, v in ((f"model, {WINDOW_LAST:g} s window", model_hulls.get(grain)),
+                         ("DEM, unaccelerated", dem_hull[(dem_hull["grain"] == grain)
+                                                         & (dem_hull["kind"] == "full")]
+                          ["hull_left_pct"]),
+                         ("DEM, x4", dem_hull[(dem_hull["grain"] == grain)
+                                              & (dem_hull["kind"] == "accelerated")]
+                          ["hull_left_pct"])):
+            if v is None or len(v) == 0:
+                continue
+            x = np.sort(np.asarray(v, float))
+            ax.step(x, np.arange(1, len(x) + 1) / len(x), where="post", label=label)
+        ax.set_title(f"{grain}: hull left per kernel at {t_end:g} s")
+        ax.set_xlabel("hull left, % of the kernel's initial mass")
+        ax.set_ylabel("share of kernels at or below")
+        ax.legend(fontsize=8)
+    for ax, grain in zip(axes[0], GRAINS):
         for T, c in curves[curves["grain"] == grain].groupby("window_s"):
             ax.plot(c["t_s"], c["pct_removed"], "-", label=f"model, {T:g} s window")
         for kind, mk in (("full", "o"), ("accelerated", "s")):

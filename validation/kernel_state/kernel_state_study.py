@@ -109,9 +109,10 @@ def ks(a, b):
 
 
 def dem_diagnostics(runs, states):
-    """The full DEM's own terms: each grain's mean demand rate per 30 s against the window's
-    (the bed's evolution and the shrinking together), and the spread of its kernels' demand
-    (sd of demand / cup mean) against the model's P + 2 K / t."""
+    """The full DEM's own terms: each grain's mean demand rate between dumps against the
+    window's (the bed's evolution and the shrinking together), and the spread of its kernels'
+    demand (sd of demand / cup mean) against the model's P + 2 K / t (and the same at the
+    run's wear_speedup)."""
     rows = []
     for kind, run in runs:
         dem = grain_demand(run)
@@ -121,7 +122,7 @@ def dem_diagnostics(runs, states):
             for cup, c in d.groupby("cup"):
                 m = c.groupby("t_s")["demand"].mean()
                 tt = m.index.to_numpy(float)
-                for t in tt[tt > 0]:
+                for t in tt[tt > tt.min()]:
                     prev = tt[tt < t].max()
                     cc = c[np.isclose(c["t_s"], t)]
                     rel = cc["demand"] / cc["demand"].mean()
@@ -131,7 +132,12 @@ def dem_diagnostics(runs, states):
                                      (m[t] - m[prev]) / (t - prev) / mu_w),
                                  "demand_sd_rel": float(rel.std(ddof=1)),
                                  "model_sd_rel": float(np.sqrt(st.persistent_var
-                                                               + 2 * st.diffusion / t))})
+                                                               + 2 * st.diffusion / t)),
+                                 # an accelerated run's fast part adds up over its
+                                 # simulated time, t / wear_speedup
+                                 "model_sd_rel_at_speedup": float(np.sqrt(
+                                     st.persistent_var
+                                     + 2 * st.diffusion * run.info.speedup / t))})
     return pd.DataFrame(rows)
 
 

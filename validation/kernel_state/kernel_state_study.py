@@ -24,7 +24,7 @@ import pandas as pd
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "postproc"))
 
-from tadd_post.calibrate import grain_demand          # noqa: E402
+from tadd_post.errors import TaddPostError            # noqa: E402
 from tadd_post.kernel_state import (DEHULLED_TOL, estimate, simulate,   # noqa: E402
                                     window_demand)
 from tadd_post.runs import Run                        # noqa: E402
@@ -60,6 +60,30 @@ def run_params(run: Run):
     return params, hull
 
 
+def grain_table(run):
+    """The run's per-kernel removal and demand at every dump (run.grain_removal); of a run
+    still going, its dumps so far (the times it has not reached are then left out)."""
+    try:
+        return run.grain_removal(snapshots=True)
+    except TaddPostError:
+        from tadd_post.analysis import grain_removal
+        sn = run.snapshots()
+        sn = sn[sn["step"] >= run.info.dehull_start_step].copy()
+        sn["grain"] = sn["cup"].map(run.info.cups)
+        sn.insert(1, "t_s", run.retention_time(sn["step"]))
+        print(f"{run.run_dir}: not finished; its dumps to {sn['t_s'].max():g} s")
+        return grain_removal(sn)
+
+
+def demand_table(run):
+    """grain_demand of the run, or of its dumps so far (:func:`grain_table`)."""
+    g = grain_table(run)
+    g = g[g["t_s"] >= 0]
+    return pd.DataFrame({"run": str(run.run_dir), "cup": g["cup"], "grain": g["grain"],
+                         "id": g["id"], "t_s": g["t_s"], "m0": g["initial_mass_kg"],
+                         "demand": g["demand"] * run.info.speedup})
+
+
 def dem_cups(runs, kind, times):
     """Per run, cup and time of ``times``: % removed (mass-weighted) and % dehulled of the DEM,
     each cup's values at its dumps interpolated linearly to the time (a run's dumps fall on
@@ -68,7 +92,7 @@ def dem_cups(runs, kind, times):
     rows, hulls = [], []
     for run in runs:
         _, hull = run_params(run)
-        g = run.grain_removal(snapshots=True)
+        g = grain_table(run)
         for (cup, grain), c in g.groupby(["cup", "grain"]):
             h = hull[grain]
             per_t = []
@@ -115,7 +139,7 @@ def dem_diagnostics(runs, states):
     run's wear_speedup)."""
     rows = []
     for kind, run in runs:
-        dem = grain_demand(run)
+        dem = demand_table(run)
         for grain, d in dem.groupby("grain"):
             st = states[grain]
             mu_w = float(st.cups["mean_rate"].mean())
@@ -203,6 +227,8 @@ def main(argv=None):
                 model_hulls[grain] = model_hull
             for kind in dem["kind"].unique():
                 dh = dem_hull[(dem_hull["grain"] == grain) & (dem_hull["kind"] == kind)]
+                if dh.empty:
+                    continue
                 hull_rows.append({"grain": grain, "window_s": T, "against": kind,
                                   "ks_hull_left_end": ks(model_hull, dh["hull_left_pct"])})
             for t in TIMES:

@@ -8,6 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from pp_helpers import write_synthetic_grain_run
+from pp_paths import RUN_SMALL
+from tadd_post import cli
 from tadd_post.kernel_state import (GrainState, KernelStateError, estimate, simulate,
                                     simulate_cup)
 
@@ -155,3 +158,30 @@ def test_bad_input_is_named():
         simulate(st, [20.0], PARAMS, HULL, clones=0)
     with pytest.raises(KernelStateError, match="endosperm"):
         simulate(st, [20.0], {"wear_scale": 5.0}, HULL)
+    # a run folder whose dumps lack the fix's demand column
+    from tadd_post.kernel_state import window_demand
+    with pytest.raises(KernelStateError, match=r"f_wear\[5\]"):
+        window_demand(RUN_SMALL)
+
+
+def test_a_run_folder_through_the_command(tmp_path, capsys):
+    # one cup of 8 equal kernels, each at its own constant rate over a 5 s window: the model
+    # keeps each kernel's rate (nothing else varies) and shrinks the cup's load as 1 - fbar
+    # (equal sizes: beta 0, the bed's exponent 1); before the coat is through fbar = s Dbar,
+    # so 1 - s Dbar(t) = (1 - s Dbar(T)) exp(-s mu (t - T) / (1 - s Dbar(T)))
+    rates = 1e-4 * (1.0 + 0.05 * np.arange(8))
+    run = write_synthetic_grain_run(tmp_path / "win", {1: "sorghum"},
+                                    lambda k, i, t: rates[i] * t, {1: [2e-5] * 8}, scale=2.0,
+                                    hull={1: 0.08}, endosperm=0.1, t_end=5.0, dump_dt=0.1)
+    out = tmp_path / "ks.csv"
+    assert cli.main(["kernel-state", str(run), "--to", "60", "--every", "30", "--bootstrap",
+                     "0", "--csv", str(out)]) == 0
+    got = pd.read_csv(out).set_index("t_s")
+    s, mu, T = 2.0, rates.mean(), 5.0
+    xT = s * mu * T
+    want = 100.0 * (1.0 - (1.0 - xT) * np.exp(-s * mu * (60.0 - T) / (1.0 - xT)))
+    assert want / 100.0 < 0.08           # still in the coat
+    assert got.loc[60.0, "pct_removed"] == pytest.approx(want, rel=1e-3)
+    assert got.loc[5.0, "pct_removed"] == pytest.approx(100.0 * xT, rel=1e-6)
+    assert cli.main(["kernel-state", str(run), "--to", "4"]) == 1
+    assert "--to 4: not past the window's end, 5 s" in capsys.readouterr().err

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from ..calibrate import grain_demand
-from ..errors import TaddPostError
+from ..errors import CalibrationError, TaddPostError
 from ..runs import Run
 
 
@@ -37,7 +37,11 @@ def window_demand(runs, t_max: Optional[float] = None) -> pd.DataFrame:
     the cup's density as the dump gives it (radius^3 / mass of the kernels at t = 0)."""
     frames = []
     for run in _as_runs(runs):
-        d = grain_demand(run)
+        try:
+            d = grain_demand(run)
+        except CalibrationError as err:
+            raise KernelStateError(f"kernel state: {err}".replace(
+                "this calibration fits from", "the kernel-state model is fitted on")) from None
         if t_max is not None:
             if not t_max > 0:
                 raise KernelStateError(f"kernel state: window length {t_max!r} s must be > 0")

@@ -229,8 +229,13 @@ def main(argv=None):
                 dh = dem_hull[(dem_hull["grain"] == grain) & (dem_hull["kind"] == kind)]
                 if dh.empty:
                     continue
+                n_model = int((st.kernels is not None) and len(st.kernels))
                 hull_rows.append({"grain": grain, "window_s": T, "against": kind,
-                                  "ks_hull_left_end": ks(model_hull, dh["hull_left_pct"])})
+                                  "ks_hull_left_end": ks(model_hull, dh["hull_left_pct"]),
+                                  # the two-sample KS's 5 % critical value, counting the
+                                  # model's real kernels (its clones are not independent)
+                                  "ks_5pct": 1.358 * np.sqrt((n_model + len(dh))
+                                                             / (n_model * len(dh)))})
             for t in TIMES:
                 for kind in dem["kind"].unique():
                     r = dem[(dem["kind"] == kind) & (dem["grain"] == grain) & (dem["t_s"] == t)]
@@ -303,10 +308,11 @@ def write_md(path, res, ksd, dem, ref_kind, t_end):
                      f"{'yes' if r.removed_ok else 'NO'} | {r.model_dehulled:.1f} | "
                      f"{r.dem_dehulled:.1f} | {r.diff_dehulled:+.1f} | "
                      f"{'yes' if r.dehulled_ok else 'NO'} |")
-    lines += ["", f"| grain | window s | against | KS distance of hull left per kernel, {t_end:g} s |",
-              "|---|---|---|---|"]
+    lines += ["", f"| grain | window s | against | KS distance of hull left per kernel, "
+              f"{t_end:g} s | its 5 % critical value |", "|---|---|---|---|---|"]
     for _, r in ksd.iterrows():
-        lines.append(f"| {r.grain} | {r.window_s:g} | {r.against} | {r.ks_hull_left_end:.3f} |")
+        lines.append(f"| {r.grain} | {r.window_s:g} | {r.against} | {r.ks_hull_left_end:.3f} "
+                     f"| {r.ks_5pct:.3f} |")
     lines += ["", f"Reference of the verdict: the {ref_kind} runs."]
     Path(path).write_text("\n".join(lines) + "\n")
 

@@ -206,6 +206,17 @@ def main(argv=None):
     dem_hull = pd.concat([c[1] for c in cups if c[1] is not None], ignore_index=True)
     ref_kind = "accelerated" if len(acc) >= 3 and len(full) < 3 else "full"
     win_all = window_demand(windows)
+    # the model of each DEM reference is fed by the windows of that reference's seeds (the
+    # same kernels), or by every window when none matches
+    window_seed = {str(w.run_dir): w.info.extra.get("seed") for w in windows}
+    all_windows = tuple(str(w.run_dir) for w in windows)
+    feeds = {}
+    for kind, rs in (("full", full), ("accelerated", acc)):
+        if not rs:
+            continue
+        want = {r.info.extra.get("seed") for r in rs}
+        same = tuple(w for w in all_windows if window_seed[w] in want)
+        feeds[kind] = same or all_windows
     rows, hull_rows, states, curves = [], [], {}, []
     terms_times = TIMES
     model_hulls = {}
@@ -214,30 +225,34 @@ def main(argv=None):
     for T in WINDOWS:
         win = win_all[win_all["t_s"] <= T + 1e-9]
         for grain in GRAINS:
-            st = estimate(win, grain)
+            fitted = {}
+            grid = tuple(np.arange(30.0, TIMES[-1] + 1e-9, 30.0))
+            for wdirs in set(feeds.values()) | {all_windows}:
+                st = estimate(win[win["run"].isin(wdirs)], grain)
+                fitted[wdirs] = (st, simulate(st, sorted(set((T,) + TIMES + grid)), params,
+                                              hull[grain], clones=args.clones, seed=int(T),
+                                              bootstrap=args.bootstrap))
+            st, res = fitted[all_windows]
+            curves.append(res["mean"].assign(grain=grain, window_s=T))
             if T == WINDOWS[-1]:
                 states[grain] = st
-            grid = tuple(np.arange(30.0, TIMES[-1] + 1e-9, 30.0))
-            res = simulate(st, sorted(set((T,) + TIMES + grid)), params, hull[grain], clones=args.clones, seed=int(T),
-                           bootstrap=args.bootstrap)
-            m = res["mean"].set_index("t_s")
-            curves.append(res["mean"].assign(grain=grain, window_s=T))
-            model_hull = res["hull_left"]["hull_left_pct"].to_numpy(float)
-            if T == WINDOWS[-1]:
-                model_hulls[grain] = model_hull
-            for kind in dem["kind"].unique():
+                model_hulls[grain] = res["hull_left"]["hull_left_pct"].to_numpy(float)
+            for kind, wdirs in feeds.items():
+                st, res = fitted[wdirs]
+                m = res["mean"].set_index("t_s")
+                model_hull = res["hull_left"]["hull_left_pct"].to_numpy(float)
+                seeds = " ".join(str(window_seed[w]) for w in wdirs)
                 dh = dem_hull[(dem_hull["grain"] == grain) & (dem_hull["kind"] == kind)]
-                if dh.empty:
-                    continue
-                n_model = int((st.kernels is not None) and len(st.kernels))
-                hull_rows.append({"grain": grain, "window_s": T, "against": kind,
-                                  "ks_hull_left_end": ks(model_hull, dh["hull_left_pct"]),
-                                  # the two-sample KS's 5 % critical value, counting the
-                                  # model's real kernels (its clones are not independent)
-                                  "ks_5pct": 1.358 * np.sqrt((n_model + len(dh))
-                                                             / (n_model * len(dh)))})
-            for t in TIMES:
-                for kind in dem["kind"].unique():
+                if len(dh):
+                    n_model = len(st.kernels)
+                    hull_rows.append({"grain": grain, "window_s": T, "against": kind,
+                                      "window_seeds": seeds,
+                                      "ks_hull_left_end": ks(model_hull, dh["hull_left_pct"]),
+                                      # the two-sample KS's 5 % critical value, counting the
+                                      # model's real kernels (its clones are not independent)
+                                      "ks_5pct": 1.358 * np.sqrt((n_model + len(dh))
+                                                                 / (n_model * len(dh)))})
+                for t in TIMES:
                     r = dem[(dem["kind"] == kind) & (dem["grain"] == grain) & (dem["t_s"] == t)]
                     if r.empty:
                         continue
@@ -246,7 +261,7 @@ def main(argv=None):
                     dr = m.loc[t, "pct_removed"] - r["dem_removed"]
                     dd = m.loc[t, "pct_dehulled"] - r["dem_dehulled"]
                     rows.append({"grain": grain, "window_s": T, "t_s": t, "against": kind,
-                                 "n_dem_cups": int(r["n"]),
+                                 "window_seeds": seeds, "n_dem_cups": int(r["n"]),
                                  "model_removed": m.loc[t, "pct_removed"],
                                  "model_se_removed": m.loc[t, "se_removed"],
                                  "dem_removed": r["dem_removed"],
@@ -297,21 +312,25 @@ def main(argv=None):
 
 
 def write_md(path, res, ksd, dem, ref_kind, t_end):
-    lines = ["| grain | window s | t s | against | model % removed | DEM % removed (cups) | "
-             "diff pp | tol pp | ok | model % dehulled | DEM % dehulled | diff pp | ok |",
+    lines = ["| grain | window s | t s | against (window seeds) | model % removed | "
+             "DEM % removed (cups) | diff pp | tol pp | ok | model % dehulled | DEM % dehulled | "
+             "diff pp | ok |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for _, r in res.iterrows():
-        lines.append(f"| {r.grain} | {r.window_s:g} | {r.t_s:g} | {r.against} | "
+    for _, r in res.sort_values(["against", "grain", "t_s", "window_s"],
+                                ascending=[True, False, True, True]).iterrows():
+        lines.append(f"| {r.grain} | {r.window_s:g} | {r.t_s:g} | {r.against} "
+                     f"({r.window_seeds}) | "
                      f"{r.model_removed:.3f} +- {r.model_se_removed:.3f} | "
                      f"{r.dem_removed:.3f} +- {r.dem_se_removed:.3f} ({r.n_dem_cups}) | "
                      f"{r.diff_removed:+.3f} | {r.tol_removed:.3f} | "
                      f"{'yes' if r.removed_ok else 'NO'} | {r.model_dehulled:.1f} | "
                      f"{r.dem_dehulled:.1f} | {r.diff_dehulled:+.1f} | "
                      f"{'yes' if r.dehulled_ok else 'NO'} |")
-    lines += ["", f"| grain | window s | against | KS distance of hull left per kernel, "
-              f"{t_end:g} s | its 5 % critical value |", "|---|---|---|---|---|"]
+    lines += ["", f"| grain | window s | against (window seeds) | KS distance of hull left "
+              f"per kernel, {t_end:g} s | its 5 % critical value |", "|---|---|---|---|---|"]
     for _, r in ksd.iterrows():
-        lines.append(f"| {r.grain} | {r.window_s:g} | {r.against} | {r.ks_hull_left_end:.3f} "
+        lines.append(f"| {r.grain} | {r.window_s:g} | {r.against} ({r.window_seeds}) | "
+                     f"{r.ks_hull_left_end:.3f} "
                      f"| {r.ks_5pct:.3f} |")
     lines += ["", f"Reference of the verdict: the {ref_kind} runs."]
     Path(path).write_text("\n".join(lines) + "\n")

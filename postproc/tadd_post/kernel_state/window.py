@@ -7,7 +7,7 @@ and dump: ``run cup grain id t_s m0 r0 demand``."""
 
 from __future__ import annotations
 
-from typing import Iterable, Optional, Sequence, Union
+from typing import Iterable, Optional, Union
 
 import numpy as np
 import pandas as pd

@@ -175,7 +175,9 @@ def test_a_run_folder_through_the_command(tmp_path, capsys):
                                     hull={1: 0.08}, endosperm=0.1, t_end=5.0, dump_dt=0.1)
     out = tmp_path / "ks.csv"
     assert cli.main(["kernel-state", str(run), "--to", "60", "--every", "30", "--bootstrap",
-                     "0", "--csv", str(out)]) == 0
+                     "0", "--csv", str(out), "--hull-left", str(tmp_path / "hull.csv")]) == 0
+    hull = pd.read_csv(tmp_path / "hull.csv")
+    assert len(hull) == 8 * 16 and (hull["hull_left_pct"] > 0).all()   # all still in the coat
     got = pd.read_csv(out).set_index("t_s")
     s, mu, T = 2.0, rates.mean(), 5.0
     xT = s * mu * T

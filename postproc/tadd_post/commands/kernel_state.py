@@ -44,6 +44,9 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1, help="the Monte Carlo's seed (default 1)")
     p.add_argument("--parameters", action="store_true",
                    help="print the fitted rate model of each grain instead of the curve")
+    p.add_argument("--hull-left", metavar="PATH",
+                   help="also write each kernel clone's hull left at --to (run cup id "
+                        "hull_left_pct grain) as CSV")
     p.add_argument("--csv", metavar="PATH", help="write the table as CSV instead of printing it")
     return p
 
@@ -57,7 +60,7 @@ def _body(args: argparse.Namespace) -> int:
     info = runs[0].info
     params = {"wear_scale": float(info.scale),
               "endosperm": float(info.extra.get("endosperm", "1"))}
-    tables = []
+    tables, hulls = [], []
     for grain in info.grain_types:
         st = ks.estimate(win, grain)
         if args.parameters:
@@ -75,6 +78,10 @@ def _body(args: argparse.Namespace) -> int:
         res = ks.simulate(st, times, params, hull, clones=args.clones, seed=args.seed,
                           bootstrap=args.bootstrap)
         tables.append(res["mean"].assign(grain=grain, window_s=st.window_s))
+        hulls.append(res["hull_left"].assign(grain=grain))
+    if args.hull_left and hulls:
+        pd.concat(hulls, ignore_index=True).to_csv(args.hull_left, index=False)
+        print(f"wrote {args.hull_left}")
     print_table(pd.concat(tables, ignore_index=True), args.csv)
     return 0
 

@@ -763,8 +763,10 @@ def loads_layout_h(model: Model) -> str:
 def files(model: Model, root: Path, deck: str = "decks", docs: str = "docs") -> Dict[str, str]:
     """Every generated file: its path relative to ``root`` and its text. The grains README
     is read from ``root`` (only its table is generated)."""
+    from . import flat
     lib = f"{deck}/lib"
-    out = {f"{lib}/options.in": options_in(model),
+    out = {f"{deck}/in.tadd": flat.deck(model, model.n_cups),
+           f"{lib}/options.in": options_in(model),
            f"{lib}/cups.in": cups_in(model),
            f"{lib}/each_cup.in": each_cup_in(model),
            f"{lib}/seeds.in": seeds.seeds_in(model.max_cups),

@@ -59,11 +59,10 @@ def _options(model: Model, n: int) -> List[str]:
         extra = range(n + 1, model.max_cups + 1)
         lines += [f"# this mill has {n} cups: cup{n + 1} .. cup{model.max_cups} stay empty"]
         lines += [g._variable(f"cup{k}", "empty") for k in extra]
-        got = " ".join(f"${{cup{k}}}" for k in extra)
         lines.append(f"require one_of {''.join(f'${{cup{k}}}' for k in extra)} "
                      f"{'empty' * len(extra)} \"-var cup{n + 1} .. cup{model.max_cups} must stay "
-                     f"empty: this deck's mill has {n} cups (got {got}); make meshes "
-                     f"N_CUPS=... writes the deck of a mill of more\"")
+                     f"empty: this deck's mill has {n} cups; make meshes N_CUPS=... writes the "
+                     "deck of a mill of more beside its meshes, MESH_DIR/in.tadd\"")
     plain = [o for o in opts if o not in cups and not o.default_from and not o.speed
              and o.name not in ("speed", "deck_dir")]
     for o in plain:
@@ -163,11 +162,14 @@ def _checks(model: Model, n: int) -> List[str]:
     return lines
 
 
-def _cup_grain(k: int) -> List[str]:
+def _cup_grain(model: Model, k: int) -> List[str]:
     """Cup k's preset, material values, grain count and whether it is its grain's first."""
     c = f"cup{k}"
     grain = f"${{{c}}}"
     preset = f"${{deck_dir}}/grains/{grain}.in"
+    # the ranges of a preset's keys (the model's, as tadd_post.deck.preset holds them)
+    checks = [ln.replace("${grain}", grain) for ln in g.preset_checks_in(model).splitlines()
+              if ln.startswith("require")]
     return [
         f"# cup {k}",
         f'require file {preset} "-var {c}: unknown grain {grain}: there is no preset {preset} '
@@ -190,10 +192,7 @@ def _cup_grain(k: int) -> List[str]:
         f'${{grain_hull}}" else "variable hull_{c} equal ${{hull}}"',
         f"variable tau_{c}    equal ${{grain_tau}}",
         f"variable cv_{c}     equal ${{grain_mass_cv}}*${{size_spread}}",
-        f'require "${{size_spread}} == 0 || (${{grain_mass_cv}} >= 0 && ${{grain_mass_cv}} < '
-        f'0.5)" "-var size_spread 1: the preset {preset} gives grain_mass_cv ${{grain_mass_cv}}; '
-        'it must be in [0, 0.5) (the smallest of the three sizes has 1 - sqrt(3) cv of the mean '
-        'mass)"',
+        *checks,
         f'require "${{breakage}} == 0 || ${{grain_count}} == 0 || ${{fracture_energy}} > 0 || '
         f'${{grain_fracture_energy}} > 0" "-var breakage 1: grain {grain} of {c} has no fracture '
         f'energy (grain_fracture_energy ${{grain_fracture_energy}} in {preset}); give its preset '
@@ -240,7 +239,7 @@ def _grains(model: Model, n: int) -> List[str]:
                    "the walls): a preset's keys the preset lacks take the defaults of "
                    "decks/lib/grain_defaults.in, so that no other cup's value lingers.")
     for k in range(1, n + 1):
-        lines += _cup_grain(k)
+        lines += _cup_grain(model, k)
     cups = range(1, n + 1)
     lines += [
         "# the grains of all cups, and whether a cup spreads G or the hull between kernels",

@@ -766,33 +766,15 @@ def files(model: Model, root: Path, deck: str = "decks", docs: str = "docs") -> 
     from . import flat
     lib = f"{deck}/lib"
     out = {f"{deck}/in.tadd": flat.deck(model, model.n_cups),
-           f"{lib}/options.in": options_in(model),
-           f"{lib}/cups.in": cups_in(model),
-           f"{lib}/each_cup.in": each_cup_in(model),
            f"{lib}/seeds.in": seeds.seeds_in(model.max_cups),
            f"{lib}/checks.in": checks_in(model),
-           f"{lib}/calibration_defaults.in": calibration_defaults_in(model),
-           f"{lib}/run_info.in": run_info_in(model),
-           f"{lib}/run_info_cup.in": run_info_cup_in(model),
-           f"{lib}/output_columns.in": output_columns_in(model),
-           f"{lib}/output_columns_cup.in": output_columns_cup_in(model),
-           f"{lib}/output_columns_grain.in": output_columns_grain_in(model),
-           f"{lib}/manifest_grain.in": manifest_grain_in(model),
-           f"{lib}/cup_columns.in": cup_columns_in(model),
-           f"{lib}/manifest.in": manifest_in(model),
-           f"{lib}/manifest_cup.in": manifest_cup_in(model),
-           f"{lib}/out_refuse.in": out_refuse_in(model),
-           f"{lib}/out_clean.in": out_clean_in(model),
            f"{lib}/grain_defaults.in": grain_defaults_in(model),
            f"{lib}/preset_checks.in": preset_checks_in(model),
            f"{docs}/options.md": options_md(model),
-           f"{lib}/cup_angle.in": cup_angle_in(model),
            "meshes/limits.mk": limits_mk(model),
            "meshes/cup_angle.mk": cup_angle_mk(model),
            "meshes/cup_angle.geo": cup_angle_geo(model),
            "fix_abrasion/loads_layout.h": loads_layout_h(model)}
-    for preset in speed_presets(model):
-        out[f"{lib}/speed_{preset}.in"] = speed_in(model, preset)
     for d in model.decks.values():
         out.update(deck_files(d, deck))
     readme = f"{deck}/grains/README.md"

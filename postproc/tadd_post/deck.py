@@ -2,7 +2,7 @@
 (:mod:`tadd_post.model`, ``model/experiment.toml``) and the deck's own data files.
 
 - :func:`options`: every ``-var`` of the deck, its default and its meaning, as the model
-  declares them (the deck's ``decks/lib/options.in`` is generated from the same model); the
+  declares them (the deck ``decks/in.tadd`` is generated from the same model); the
   defaults that come from the calibration are read from ``decks/calibration.in``, those of the
   geometry from the meshes' ``geometry.in``.
 - :func:`grains` and :func:`preset`: the grain presets ``decks/grains/NAME.in`` (a user's own
@@ -37,7 +37,7 @@ GRAIN_NAME = re.compile(r"^[a-z][a-z0-9_]*$")  # decks/grains/README.md: a prese
 #: N_CUPS, the cups of the default mill (the model's cupK options); POOLED_GRAINS, the paper's
 #: grains (their presets' values are Tables 1-2; run folders written before every grain had its
 #: pooled column v_pct_<grain> in removal.txt have it for these two only); RUN_INFO_KEYS, the
-#: keys decks/in.tadd writes to run_info.txt (decks/lib/run_info.in), in its order;
+#: keys decks/in.tadd writes to run_info.txt (its section 4), in its order;
 #: PRESET_KEYS, the keys every grain preset must give (the model's required grain keys)
 __getattr__ = _model.module_values(__name__, {
     "N_CUPS": lambda m: m.n_cups,
@@ -47,7 +47,7 @@ __getattr__ = _model.module_values(__name__, {
 })
 
 # an option: an index variable of one value (-var sets it); index variables of several values
-# are the deck's loops (decks/lib/each_cup.in)
+# are the deck's cups (each cup's block of decks/in.tadd)
 _INDEX = re.compile(r"^[ \t]*variable[ \t]+(\w+)[ \t]+index[ \t]+(\S+)[ \t]*(?:#.*)?$")
 _EQUAL = re.compile(r"^\s*variable\s+(\w+)\s+(equal|string)\s+(\S+)")
 
@@ -109,17 +109,16 @@ def _index_lines(path: Path) -> Dict[str, str]:
 def _resolve(deck: Path, geometry_file: PathLike) -> Dict[str, Tuple[str, str]]:
     """Every option: (default, the deck file that defines it)."""
     folder = deck.parent
-    calibration, fallback, geo = None, None, None
+    calibration, geo = None, None
     out: Dict[str, Tuple[str, str]] = {}
     for name, o in _model.default().options.items():
         if o.default_from == "calibration":
             if calibration is None:
                 calibration = _index_lines(folder / "calibration.in")
-                fallback = _index_lines(folder / "lib" / "calibration_defaults.in")
             if name in calibration:
                 out[name] = (calibration[name], "calibration.in")
-            elif name in fallback:
-                out[name] = (fallback[name], "lib/calibration_defaults.in")
+            elif o.fallback is not None:   # the deck's default after calibration.in
+                out[name] = (o.fallback, deck.name)
             else:
                 raise DeckError(f"{folder / 'calibration.in'} does not set {name}, and it has no "
                                 "fallback: run tadd-post calibrate, or set -var " + name)
@@ -128,9 +127,9 @@ def _resolve(deck: Path, geometry_file: PathLike) -> Dict[str, Tuple[str, str]]:
             if o.mesh not in geo:
                 raise DeckError(f"{deck}: the default of {name} is the meshes' {o.mesh}, which "
                                 f"{geometry_file} does not define")
-            out[name] = (geo[o.mesh], "lib/geometry.in")
+            out[name] = (geo[o.mesh], "geometry.in")
         else:
-            out[name] = (o.default, "lib/options.in")
+            out[name] = (o.default, deck.name)
     return out
 
 
@@ -146,8 +145,8 @@ def speed_preset(name: str, deck: PathLike = DECK) -> Dict[str, str]:
     opts = _model.default().options
     known = list(opts["speed"].check.choices) if "speed" in opts else []
     if name not in known:
-        path = Path(deck).parent / "lib" / f"speed_{name}.in"
-        raise DeckError(f"-var speed {name}: no preset {path}; known: {', '.join(known) or 'none'}")
+        raise DeckError(f"-var speed {name}: no preset of that name in the model (nor in {deck}); "
+                        f"known: {', '.join(known) or 'none'}")
     return {n: o.speed[name] for n, o in opts.items() if name in o.speed}
 
 
@@ -174,7 +173,7 @@ def options(deck: PathLike = DECK, geometry_file: PathLike = GEOMETRY) -> Dict[s
 def run_grains(cups: Mapping[int, str]) -> List[str]:
     """The grains of a run, ``cups`` being cup number -> what it holds: each once, in the order
     of its first cup. That is the order of the grains' atom types and of their pooled columns
-    v_pct_<grain> (% removed by mass over all cups of the grain: decks/lib/cup_outputs.in, the
+    v_pct_<grain> (% removed by mass over all cups of the grain: each cup's block of decks/in.tadd, the
     one definition) in removal.txt and on the screen."""
     out: List[str] = []
     for k in sorted(cups):

@@ -36,15 +36,15 @@ class DeckRun:
         return last.to_dict("records")
 
 
-def run_tadd(out, np=1, expect_ok=True, timeout=900, **variables):
+def run_tadd(out, np=1, expect_ok=True, timeout=900, deck="decks/in.tadd", **variables):
     # the command of make run, sweeps and bench (tadd_post.launch); oversubscribe: np 2 on a
-    # one-core CI machine
-    cmd = launch.command("decks/in.tadd", out, variables, np=np, oversubscribe=True)
+    # one-core CI machine; deck: another mill's (make meshes N_CUPS=N writes it beside them)
+    cmd = launch.command(deck, out, variables, np=np, oversubscribe=True)
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, errors="replace",
                           timeout=timeout, env=dict(os.environ))
     run = DeckRun(proc, Path(out))
     if expect_ok:
-        assert run.returncode == 0, f"decks/in.tadd failed:\n{run.output[-3000:]}"
+        assert run.returncode == 0, f"{deck} failed:\n{run.output[-3000:]}"
     return run
 
 
@@ -54,7 +54,7 @@ def tadd(tmp_path_factory):
     assert LAUNCHER.exists(), f"{LAUNCHER} missing: run 'make build' first"
     base = tmp_path_factory.mktemp("tadd")
 
-    def run(name, np=1, expect_ok=True, **variables):
-        return run_tadd(base / name, np=np, expect_ok=expect_ok, **variables)
+    def run(name, np=1, expect_ok=True, deck="decks/in.tadd", **variables):
+        return run_tadd(base / name, np=np, expect_ok=expect_ok, deck=deck, **variables)
 
     return run

@@ -5,6 +5,8 @@ import subprocess
 
 import pytest
 from tadd_post.deck import defaults as deck_defaults
+from tadd_post import model
+from tadd_post.model import flat
 
 from tadd_runner import LAUNCHER, QUICK, ROOT
 
@@ -66,23 +68,22 @@ def test_rolling_friction_is_in_effect(tadd):
 
 
 def _restitution(reading, tmp_path):
-    """e grain/grain and grain/wall of cup 1 (sorghum) as decks/lib/cup_preset.in computes them."""
+    """e grain/grain and grain/wall of cup 1 (sorghum) as cup 1's block of decks/in.tadd computes
+    them (its text, from the model's generator)."""
     deck = tmp_path / f"in.e_{reading}"
     out = tmp_path / f"e_{reading}.txt"
     # every option of the deck at its default (the deck contract), then this cup's reading
     options = "".join(f"variable {name} index {value}\n" for name, value in deck_defaults().items()
                       if name not in ("deck_dir", "damping_reading"))
+    cup_block = "\n".join(flat._cup_grain(model.default(), 1))
     deck.write_text(f"""
 variable deck_dir string decks
-{options}variable k equal 1
-variable grain string sorghum
+{options}variable cup1 index sorghum
 variable reading_critical equal 0
 variable reading_energy equal 0
 variable reading_complement equal 0
 variable reading_{reading} equal 1
-variable n_grain_types equal 0
-variable n_total_sum string 0
-include decks/lib/cup_preset.in
+{cup_block}
 print "${{egg_cup1}} ${{egw_cup1}}" file {out}
 """)
     proc = subprocess.run([str(LAUNCHER), "-in", str(deck), "-log", "none", "-echo", "none"],

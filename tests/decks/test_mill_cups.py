@@ -1,8 +1,7 @@
-"""A TADD of 4, 6 or 8 cups (``make meshes N_CUPS=...``; the deck reads the count from its
-meshes), with cups not tied to atom types: a grain's type is its grain's, its cup the dump
-column ``v_cup`` (the group its cup's insertion fix put it in)."""
+"""A TADD of 4, 6 or 8 cups (``make meshes N_CUPS=...`` writes the meshes and, beside them, the
+flat deck of that mill), each cup an atom type of its own (cup k k + 1, after the disk): a grain's
+type says its cup, as does the dump column ``v_cup`` (the group its cup's placement put it in)."""
 import math
-import re
 import subprocess
 
 import numpy as np
@@ -78,54 +77,28 @@ def test_cups_that_do_not_fit_are_refused(tmp_path):
 def test_a_cup_the_mill_does_not_have_is_refused(tadd):
     run = tadd("cup7", expect_ok=False, cup7="sorghum", check_only=1)
     assert run.returncode != 0
-    assert "-var cup7 sorghum: the mill has 6 cups" in run.output
+    assert "-var cup7 .. cup12 must stay empty: this deck's mill has 6 cups" in run.output
     run = tadd("n8", expect_ok=False, n_cups=8, check_only=1)
     assert run.returncode != 0 and "-var n_cups 8: the meshes in" in run.output
     assert "have 6 cups" in run.output
 
 
-def _materials(path):
-    """The per-run materials file: property -> list of floats."""
-    text = path.read_text().replace("&\n", " ")
-    out = {}
-    for line in text.splitlines():
-        m = re.match(r"fix m_\w+ all property/global (\w+) (peratomtypepair \d+|peratomtype) (.*)", line)
-        if m:
-            out[m.group(1)] = [float(x) for x in m.group(3).split()]
-    return out
-
-
 @pytest.mark.liggghts
-def test_materials_are_the_grains_types(tadd):
-    """cup1 empty, cup2 and cup4 millet, cup3 sorghum: millet is type 1 (named first), sorghum 2,
-    the disk 3, the walls 4 (an empty first cup takes no type); the matrices hold each grain's
-    own Table 1-2 values."""
+def test_each_cup_is_its_atom_type_and_grains_pool_by_name(tadd):
+    """cup1 empty, cup2 and cup4 millet, cup3 sorghum: each cup's grains are its atom type, and
+    the per-grain columns follow the order the cups first name them (millet, then sorghum),
+    each pooled by mass over its cups."""
     run = tadd("types", cup1="empty", cup2="millet", cup3="sorghum", cup4="millet",
                cup5="empty", cup6="empty", **QUICK)
-    mat = _materials(run.out / "deck" / "materials.in")
-    millet, sorghum = deck.preset("millet"), deck.preset("sorghum")
-
-    def e(z):
-        return math.exp(-math.pi * z / math.sqrt(1 - z * z))
-    assert mat["shearModulusWear"] == [millet["grain_G"], sorghum["grain_G"], 0, 0]
-    e_m = np.array(mat["coefficientRestitution"]).reshape(4, 4)
-    mu_m = np.array(mat["coefficientFriction"]).reshape(4, 4)
-    for t, p in ((0, millet), (1, sorghum)):
-        assert e_m[t, t] == pytest.approx(e(p["grain_zeta_grain"]), rel=1e-12)
-        assert e_m[t, 2] == e_m[t, 3] == e_m[2, t] == e_m[3, t] == pytest.approx(e(p["grain_zeta_wall"]), rel=1e-12)
-        assert mu_m[t, t] == p["grain_mu_grain"]
-        assert mu_m[t, 2] == mu_m[2, t] == p["grain_mu_disk"]
-        assert mu_m[t, 3] == mu_m[3, t] == p["grain_mu_wall"]
-    assert (e_m == e_m.T).all() and (mu_m == mu_m.T).all()
     grains = run.grains("grains_final.txt")
     by_cup = {}
     for g in grains:
         by_cup.setdefault(int(g["v_cup"]), set()).add(int(g["type"]))
-    assert by_cup == {2: {1}, 3: {2}, 4: {1}}
+    assert by_cup == {2: {3}, 3: {4}, 4: {5}}       # the disk is type 1
     header, rows = run.table("removal.txt")
     assert header[-2:] == ["v_pct_millet", "v_pct_sorghum"]
     # millet pooled over its two cups, by mass, from the grains themselves
-    mil = [g for g in grains if int(g["type"]) == 1]
+    mil = [g for g in grains if int(g["v_cup"]) in (2, 4)]
     removed = sum(g["f_wear[1]"] for g in mil)
     pooled = 100 * removed / (sum(g["mass"] for g in mil) + removed)
     assert rows[-1][header.index("v_pct_millet")] == pytest.approx(pooled, rel=1e-5)
@@ -134,7 +107,9 @@ def test_materials_are_the_grains_types(tadd):
 @pytest.mark.liggghts
 def test_an_eight_cup_tadd_runs(tadd, meshes):
     folder = meshes(8)
-    run = tadd("eight", np=2, mesh_dir=folder, **QUICK)
+    # the deck of the 8-cup mill, beside its meshes (make meshes N_CUPS=8)
+    assert "mill of 8 cups" in (folder / "in.tadd").read_text()
+    run = tadd("eight", np=2, deck=folder / "in.tadd", mesh_dir=folder, **QUICK)
     info = dict(line.split(None, 1) for line in run.file("run_info.txt").splitlines()
                 if line and not line.startswith("#"))
     assert info["n_cups"].strip() == "8"
@@ -150,5 +125,5 @@ def test_an_eight_cup_tadd_runs(tadd, meshes):
         k = int(g["v_cup"])
         cx, cy = geo.centre(k)
         assert math.hypot(g["x"] - cx, g["y"] - cy) < geo.radius
-        assert int(g["type"]) == (1 if k <= 4 else 2)
+        assert int(g["type"]) == k + 1
     assert "Grains lost from cups: 0" in run.file("log.liggghts")

@@ -22,17 +22,17 @@ def _number_or_word(text):
 
 def test_every_option_of_the_deck_is_documented_with_its_true_default():
     opts = deck.options(DECK)
-    # every 'variable NAME index VALUE' (one value: several are a loop) of the deck and its
-    # includes is an option, and only those
-    index_names, loops = set(), set()
+    # every 'variable NAME index VALUE' of the deck and its includes is an option, but for the
+    # flags the deck derives from an option by the name of its value (plate_is_${plate} ...)
+    # and where the deck says where it lies (deck_file)
+    index_names = set()
     for f in [DECK, ROOT / "decks" / "calibration.in"] + sorted((ROOT / "decks" / "lib").glob("*.in")):
         index_names |= set(re.findall(r"^[ \t]*variable[ \t]+(\w+)[ \t]+index[ \t]+\S+[ \t]*(?:#.*)?$", f.read_text(), re.M))
-        loops |= set(re.findall(r"^[ \t]*variable[ \t]+(\w+)[ \t]+index[ \t]+\S+[ \t]+[^#\s]", f.read_text(), re.M))
-    # the cups' options cup1 .. cupN are defined in one loop, by the count of the mill
+    flags = {n for n in index_names if re.fullmatch(r"(reading|plate_is|speed_is)_\w+", n)}
+    assert flags == {"reading_critical", "reading_energy", "reading_complement", "plate_is_mesh",
+                     "plate_is_plane", "speed_is_reference"}
     cups = [f"cup{k}" for k in range(1, model.default().max_cups + 1)]
-    assert set(opts) - set(cups) == index_names
-    assert "variable cup${k} index ${cup_default}" in (ROOT / "decks" / "lib" / "cups.in").read_text()
-    assert {"k", "grain"} <= loops and not loops & set(opts)
+    assert set(opts) == index_names - flags - {"deck_file"}
     assert cups == list(opts)[:len(cups)]
     assert [opts[c].default for c in cups] == ["sorghum"] * 3 + ["millet"] * 3 + ["empty"] * 6
     # the [default] of each option's meaning is the default the deck really has
@@ -53,7 +53,7 @@ def test_every_option_of_the_deck_is_documented_with_its_true_default():
     assert set(reference) == {"dt", "youngs", "plate", "cut_x", "cup_mesh", "disk_mesh"}
     assert deck.effective_defaults({"speed": "reference"}, DECK)["dt"] == reference["dt"]
     assert deck.effective_defaults({}, DECK)["dt"] == opts["dt"].default
-    with pytest.raises(deck.DeckError, match="-var speed turbo: no preset .*known: fast, reference"):
+    with pytest.raises(deck.DeckError, match="-var speed turbo: no preset of that name .*known: fast, reference"):
         deck.speed_preset("turbo", DECK)
     assert opts["rpm"].default == "1500" and "rev/min" in opts["rpm"].doc
     assert opts["wear_scale"].source == "calibration.in"
@@ -63,7 +63,7 @@ def test_every_option_of_the_deck_is_documented_with_its_true_default():
         assert opts[name].documented_default == "decks/calibration.in"
     # the geometry's defaults are the meshes' (meshes/geometry.in)
     assert float(opts["cup_gap"].default) == deck.geometry().cup_gap
-    assert opts["cup_gap"].source == "lib/geometry.in"
+    assert opts["cup_gap"].source == "geometry.in"
     # an option described over two lines keeps both
     assert "stands for T s of the experiment" in opts["wear_speedup"].doc
 
@@ -79,8 +79,8 @@ def test_a_default_the_calibration_lacks_is_its_fallback_or_an_error(tmp_path):
     text = cal.read_text()
     cal.write_text(re.sub(r"^variable size_spread .*$", "", text, flags=re.M))
     opts = deck.options(d)
-    assert opts["size_spread"].default == "0"          # decks/lib/calibration_defaults.in
-    assert opts["size_spread"].source == "lib/calibration_defaults.in"
+    assert opts["size_spread"].default == "0"          # the deck's, after calibration.in
+    assert opts["size_spread"].source == "in.tadd"
     cal.write_text(re.sub(r"^variable endosperm .*$", "", text, flags=re.M))
     with pytest.raises(deck.DeckError, match="calibration.in does not set endosperm"):
         deck.options(d)
@@ -167,7 +167,8 @@ def test_geometry_is_read_from_the_geometry_file(tmp_path):
 
 def test_the_mass_spread_range_is_the_models_in_python_and_in_the_deck(tmp_path, monkeypatch):
     """grain_mass_cv's range [0, 0.5) is declared once: tadd_post.deck.preset refuses 0.5 as the
-    deck does, and the deck's check (decks/lib/preset_checks.in) is generated from it."""
+    deck does, and the decks' checks (decks/lib/preset_checks.in, and each cup's block of
+    decks/in.tadd) are generated from it."""
     from tadd_post.model import generate
     d = _deck_copy(tmp_path)
     g = d.parent / "grains" / "millet.in"
@@ -182,11 +183,14 @@ def test_the_mass_spread_range_is_the_models_in_python_and_in_the_deck(tmp_path,
     checks = (ROOT / "decks" / "lib" / "preset_checks.in").read_text()
     assert "${grain_mass_cv} >= 0 && ${grain_mass_cv} < 0.5" in checks
     assert checks == generate.preset_checks_in(model.default())
-    # both decks check a preset by that file, neither by a range of its own
-    for deck_file in ("decks/lib/cup_preset.in", "decks/dehuller/in.slice"):
-        source = (ROOT / deck_file).read_text()
-        assert "include ${deck_dir}/lib/preset_checks.in" in source
-        assert "grain_mass_cv} <" not in source
+    # the slice checks a preset by that file, the TADD's deck each cup by its lines
+    source = (ROOT / "decks" / "dehuller" / "in.slice").read_text()
+    assert "include ${deck_dir}/lib/preset_checks.in" in source
+    assert "grain_mass_cv} <" not in source
+    tadd = (ROOT / "decks" / "in.tadd").read_text()
+    check = next(ln for ln in checks.splitlines() if ln.startswith("require"))
+    for k in range(1, model.default().n_cups + 1):
+        assert check.replace("${grain}", f"${{cup{k}}}") in tadd
     # another range in the model: another check, and Python holds presets to it
     changed = tmp_path / "experiment.toml"
     changed.write_text(model.MODEL.read_text().replace(

@@ -37,7 +37,7 @@ def test_a_generated_file_edited_by_hand_is_found(tmp_path, capsys):
     text = model.MODEL.read_text().replace('name = "rpm"\ndefault = "1500"', 'name = "rpm"\ndefault = "1000"')
     changed = tmp_path / "experiment.toml"
     changed.write_text(text)
-    assert "decks/lib/options.in" in generate.stale(model.load(changed), ROOT)
+    assert "decks/in.tadd" in generate.stale(model.load(changed), ROOT)
 
 
 def test_the_checks_say_what_the_deck_says():
@@ -74,9 +74,11 @@ def test_a_bad_model_is_refused_naming_what(tmp_path, edit, message):
 
 
 def test_run_info_keys_are_the_decks_in_its_order():
-    text = (ROOT / "decks" / "lib" / "run_info.in").read_text()
-    keys = re.search(r"^variable info_key\s+index\s+(.*)$", text, re.M).group(1).split()
-    assert keys == [o.info_key for o in model.default().options.values() if o.run_info]
+    text = (ROOT / "decks" / "in.tadd").read_text()
+    keys = [k for k in re.findall(r'^print "(\w+) \S+" append \$\{out\}/run_info.txt$', text, re.M)
+            if not re.fullmatch(r"(cup|grains_cup|hull_cup|shear_modulus_cup)\d+", k)]
+    assert keys == [o.info_key for o in model.default().options.values() if o.run_info] + [
+        "cup_phase_deg", "dehull_start_step"]
     assert deck.RUN_INFO_KEYS[-1] == "dehull_start_step" and "scale" in deck.RUN_INFO_KEYS
 
 
@@ -246,19 +248,18 @@ def test_the_readers_take_every_column_by_its_name_in_the_model(tmp_path, monkey
 
 
 def test_the_most_cups_of_a_mill_is_the_models_alone(tmp_path):
-    """The cup-count limit is the model's cup{k} max: the deck's check (decks/lib/cups.in), make
+    """The cup-count limit is the model's cup{k} max: the deck's check (decks/in.tadd), make
     meshes' (meshes/limits.mk) and the seeds table are generated from it; no hand-written file
     of the deck or the meshes says a number of its own."""
     m = model.default()
     assert m.max_cups == 12
-    assert f'${{n_cups}} <= {m.max_cups}"' in (ROOT / "decks" / "lib" / "cups.in").read_text()
+    assert f"cup7 .. cup{m.max_cups} must stay empty" in (ROOT / "decks" / "in.tadd").read_text()
     assert f"MAX_CUPS := {m.max_cups}" in (ROOT / "meshes" / "limits.mk").read_text()
     assert "n > $(MAX_CUPS)" in (ROOT / "meshes" / "meshes.mk").read_text()
-    assert "<= 12" not in (ROOT / "decks" / "lib" / "geometry.in").read_text()
     path = tmp_path / "experiment.toml"
     path.write_text(model.MODEL.read_text().replace("max = 12 }", "max = 8 }", 1))
     eight = generate.files(model.load(path), ROOT)
-    assert '${n_cups} <= 8"' in eight["decks/lib/cups.in"]
+    assert "cup7 .. cup8 must stay empty" in eight["decks/in.tadd"]
     assert "MAX_CUPS := 8" in eight["meshes/limits.mk"]
     assert "seed_cup8 " in eight["decks/lib/seeds.in"] and "seed_cup9 " not in eight["decks/lib/seeds.in"]
 
@@ -316,7 +317,7 @@ def test_the_slice_is_refused_by_the_model_when_its_entries_are_bad(tmp_path):
 def test_the_cup_angle_rule_is_the_models_alone(tmp_path, monkeypatch):
     """Where the cups stand is the model's [mill] cup_angle: make meshes' phase of each count
     (meshes/cup_angle.mk, in full precision), gmsh's angle (meshes/cup_angle.geo), the deck's
-    (decks/lib/cup_angle.in) and Python's are generated or computed from it; no hand-written
+    (decks/in.tadd) and Python's are generated or computed from it; no hand-written
     file of the deck or the meshes holds a rule of its own."""
     m = model.default()
     mk = (ROOT / "meshes" / "cup_angle.mk").read_text()
@@ -327,10 +328,11 @@ def test_the_cup_angle_rule_is_the_models_alone(tmp_path, monkeypatch):
     geo = runs.CupGeometry.of_meshes(n_cups=7, phase_deg=deck.cup_phase_deg(7))
     assert geo.angle(3) == pytest.approx(math.radians(90 - 1.5 * 360 / 7) + 2 * 2 * math.pi / 7,
                                          rel=1e-15)
-    assert "variable cup_angle string v_cup_phase+(${cup_of}-1)*2*PI/${n_cups}" in \
-        (ROOT / "decks" / "lib" / "cup_angle.in").read_text()
+    tadd = (ROOT / "decks" / "in.tadd").read_text()
+    assert "variable cx_cup3   equal ${cup_circle_radius}*cos(v_cup_phase+(3-1)*2*PI/${n_cups})" in tadd
+    assert "cos(v_cup_phase+(v_cup-1)*2*PI/${n_cups})" in tadd
     assert "phi = cup_phase+(k-1)*2*Pi/n_cups;" in (ROOT / "meshes" / "cup_angle.geo").read_text()
-    for rel in ("decks/lib/cup_insertion.in", "decks/lib/mill.in", "meshes/cups.geo",
+    for rel in ("meshes/cups.geo",
                 "meshes/meshes.mk", "postproc/tadd_post/deck.py", "postproc/tadd_post/runs/meta.py"):
         text = (ROOT / rel).read_text()
         assert not re.search(r"(PI|Pi|math\.pi)[^\n]*/ ?(\$\{n_cups\}|n_cups|self\.n_cups)", text), rel

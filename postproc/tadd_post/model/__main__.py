@@ -1,5 +1,7 @@
 """python -m tadd_post.model: write the deck's include files and the docs from the model
-(``make model``); ``--check`` only says which would change (and fails if any would)."""
+(``make model``); ``--check`` only says which would change (and fails if any would);
+``--mill-deck N --output PATH`` writes the flat deck of a mill of N cups (``make meshes
+N_CUPS=N`` writes it beside its meshes)."""
 
 from __future__ import annotations
 
@@ -23,7 +25,29 @@ def get_parser() -> argparse.ArgumentParser:
                         "else the current folder)")
     p.add_argument("--check", action="store_true",
                    help="write nothing; list the files that differ from the model and fail if any")
+    p.add_argument("--mill-deck", type=int, metavar="N",
+                   help="write only the flat deck of a mill of N cups, to --output")
+    p.add_argument("--output", type=Path, help="where --mill-deck writes the deck")
+    p.add_argument("--deck-file", default="${mesh_dir}/in.tadd",
+                   help="where the deck of --mill-deck lies, as the deck names it (default: "
+                        "${mesh_dir}/in.tadd, beside its meshes)")
     return p
+
+
+def _mill_deck(model, args) -> int:
+    from . import flat
+    if args.output is None:
+        print("python -m tadd_post.model: --mill-deck needs --output PATH", file=sys.stderr)
+        return 2
+    if not 1 <= args.mill_deck <= model.max_cups:
+        print(f"python -m tadd_post.model: --mill-deck {args.mill_deck}: a mill has 1 to "
+              f"{model.max_cups} cups", file=sys.stderr)
+        return 2
+    text = flat.deck(model, args.mill_deck, deck_file=args.deck_file)
+    if not args.output.is_file() or args.output.read_text() != text:
+        args.output.parent.mkdir(parents=True, exist_ok=True)
+        args.output.write_text(text)
+    return 0
 
 
 def main(argv: Optional[List[str]] = None) -> int:
@@ -31,6 +55,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     root = args.root or (paths.SOURCE_ROOT if paths.IN_CHECKOUT else Path.cwd())
     try:
         model = load(args.model)
+        if args.mill_deck is not None:
+            return _mill_deck(model, args)
         if args.check:
             differ = stale(model, root)
             for rel in differ:

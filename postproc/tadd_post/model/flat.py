@@ -10,7 +10,7 @@ presets' defaults), the sample's placements (``OUT/deck/sample_cupK.in``, writte
 consolidation until the bed rests, the flow tables' sampling window (a divisor of the output
 interval's steps) and the 24 bits of a kernel's ID when a preset spreads the kernels.
 
-One atom type per cup (types 1 .. n_cups, then the disk, then the walls and plate): the
+One atom type per cup (the disk 1, cup k k+1, the walls and plate n_cups+2): the
 material lists are written out for the mill, each cup's values from its grain's preset. Every
 grain of a cup has the same values as before, so the numbers are those of one type per grain.
 
@@ -235,8 +235,8 @@ def _cup_grain(model: Model, k: int) -> List[str]:
 
 def _grains(model: Model, n: int) -> List[str]:
     lines = _block("2. The grains of each cup: its preset (decks/grains), its material values",
-                   "Each cup is an atom type of its own (types 1 .. n_cups, then the disk and "
-                   "the walls): a preset's keys the preset lacks take the defaults of "
+                   "Each cup is an atom type of its own (cup k k+1, between the disk's and "
+                   "the walls'): a preset's keys the preset lacks take the defaults of "
                    "decks/lib/grain_defaults.in, so that no other cup's value lingers.")
     for k in range(1, n + 1):
         lines += _cup_grain(model, k)
@@ -271,19 +271,19 @@ def _out_folder(model: Model) -> List[str]:
 
 def _pair_matrix(n: int, fix: str, prop: str, gg: str, gd: str, gw: str, other: str,
                  walls: str) -> List[str]:
-    t = n + 2
-    rows = []
-    for i in range(1, n + 1):
-        row = [gg.format(i) if i == j else other for j in range(1, n + 1)]
-        rows.append(" ".join(row + [gd.format(i), gw.format(i)]))
-    rows.append(" ".join([gd.format(j) for j in range(1, n + 1)] + [walls, walls]))
-    rows.append(" ".join([gw.format(j) for j in range(1, n + 1)] + [walls, walls]))
-    return ([f"fix {fix} all property/global {prop} peratomtypepair {t} &"]
+    """The matrix of a pair property: the disk's row, each cup's, then the walls'."""
+    cups = range(1, n + 1)
+    rows = [" ".join([walls] + [gd.format(j) for j in cups] + [walls])]
+    for i in cups:
+        rows.append(" ".join([gd.format(i)] + [gg.format(i) if i == j else other for j in cups]
+                             + [gw.format(i)]))
+    rows.append(" ".join([walls] + [gw.format(j) for j in cups] + [walls]))
+    return ([f"fix {fix} all property/global {prop} peratomtypepair {n + 2} &"]
             + [f"  {r} &" for r in rows[:-1]] + [f"  {rows[-1]}"])
 
 
 def _per_type(n: int, fix: str, prop: str, grain: str, walls: str) -> str:
-    values = [grain.format(k) for k in range(1, n + 1)] + [walls, walls]
+    values = [walls] + [grain.format(k) for k in range(1, n + 1)] + [walls]
     return f"fix {fix} all property/global {prop} peratomtype {' '.join(values)}"
 
 
@@ -351,9 +351,10 @@ def _mill(model: Model, n: int) -> List[str]:
         "variable box_xlo    equal ${cut_x}-v_box_half_x",
         "variable box_xhi    equal ${cut_x}+v_box_half_x",
         "region        mill block ${box_xlo} ${box_xhi} -0.13 0.13 -0.002 0.040 units box",
-        f"# atom types: the grains of cups 1 .. {n}, then the disk ({n + 1}), then the cup walls "
-        f"and the cover plate ({n + 2})",
-        f"variable type_disk equal {n + 1}",
+        f"# atom types: the disk 1, the grains of cup k k+1, the cup walls and the cover plate "
+        f"{n + 2} (the",
+        "# meshes' types bound those in use, as LIGGGHTS wants, whichever cups are empty)",
+        "variable type_disk equal 1",
         f"variable type_wall equal {n + 2}",
         f"create_box    {n + 2} mill",
         "neighbor      ${skin} bin",
@@ -482,7 +483,7 @@ def _sample(k: int, wave: str, count: str, first_id: str, existing: str) -> List
     return [
         f"shell /bin/rm -f {f}",
         f"shell python3 ${{deck_dir}}/lib/sample.py {f} --cup {k} --wave {wave} --n {count} "
-        f"--type {k} --density ${{rho_{c}}} --radius ${{r_{c}}} --spread ${{cv_{c}}} --seed "
+        f"--type {k + 1} --density ${{rho_{c}}} --radius ${{r_{c}}} --spread ${{cv_{c}}} --seed "
         f"${{seed_{c}}} --centre ${{cx_{c}}} ${{cy_{c}}} --radial ${{rins_{c}}} --z ${{zlo_{c}}} "
         f"${{zhi_{c}}} --first-id {first_id} --existing {existing}",
         f'require file {f} "generation: decks/lib/sample.py placed no grains in cup {k} (wave '
@@ -797,13 +798,13 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "unharmed); the",
         "# cup wall is a cylinder of radius cup_radius around the grain, the disk and the plate "
         "flat;",
-        "# the hull fraction of each atom type (cup), 1 for the disk and the walls; the cups' "
-        "groups",
+        "# the hull fraction of each atom type: 1 for the disk, each cup's, 1 for the walls; the "
+        "cups' groups",
         "# give the loads' histograms per cup",
         "fix wear all abrasive/wear wall walls curvature cups cylinder -${cup_radius} per "
         "${wear_per} scale ${scale_run} &",
         "  cup_groups " + " ".join(f"cup{k}" for k in cups) + " &",
-        "  hull " + " ".join(f"${{hull_cup{k}}}" for k in cups) + " 1 1 &",
+        "  hull 1 " + " ".join(f"${{hull_cup{k}}}" for k in cups) + " 1 &",
         "  endosperm ${endosperm} pair ${wear_pair} every ${wear_every}",
         "# -var breakage 1: fix kernel/breakage on the loadings of fix abrasive/wear, per cup "
         "the grain's",
@@ -814,10 +815,10 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "# sieve 0.75: a kernel under three-fourths of a whole one is broken (United States "
         "Standards",
         "# for Rice); upper none: the untruncated lognormal; the seed the run's first cup seed",
-        'if "${breakage} == 1" then "fix breakage all kernel/breakage median '
-        + " ".join(f"${{E50_cup{k}}}" for k in cups) + " 0 0 spread "
-        + " ".join(f"${{sigmaE_cup{k}}}" for k in cups) + " 0 0 gamma "
-        + " ".join(f"${{gamma_cup{k}}}" for k in cups) + " 0 0 upper none fragment 0.5 sieve "
+        'if "${breakage} == 1" then "fix breakage all kernel/breakage median 0 '
+        + " ".join(f"${{E50_cup{k}}}" for k in cups) + " 0 spread 0 "
+        + " ".join(f"${{sigmaE_cup{k}}}" for k in cups) + " 0 gamma 0 "
+        + " ".join(f"${{gamma_cup{k}}}" for k in cups) + " 0 upper none fragment 0.5 sieve "
         "0.75 seed ${seed_cup1} cup_groups " + " ".join(f"cup{k}" for k in cups) + '"']
     lines += _flow_sampling()
     lines.append("variable flow_steps   equal ${out_full}")

@@ -1,4 +1,4 @@
-"""The kernels' random stream of decks/lib/kernel_draw.in, written anew in exact integers: MINSTD
+"""The kernels' random stream of decks/in.tadd, written anew in exact integers: MINSTD
 (Park and Miller, x -> 16807 x mod 2^31 - 1) from x_0 = the run's seed_cup1; number j of kernel
 id is element 4 id + j; Box-Muller normals from numbers (0, 1) and (2, 3); lognormal values of
 the cup's mean and coefficient of variation, the hull cut at 1."""

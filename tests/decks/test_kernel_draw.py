@@ -1,4 +1,4 @@
-"""Per-kernel modulus of rigidity and hull fraction drawn by the deck (decks/lib/kernel_draw.in)
+"""Per-kernel modulus of rigidity and hull fraction drawn by the deck (decks/in.tadd)
 from each cup's preset (grain_G_cv, grain_hull_cv): the values of the stream keyed by the seed
 and the atom ID (tests/decks/kernel_stream.py, written anew), their mean and spread against the
 keys within sampling error, the same at np 1 and np 2, used by the fix in a TADD run, and bad
@@ -13,6 +13,7 @@ from tadd_runner import LAUNCHER, QUICK, ROOT
 
 import kernel_stream as ks
 from tadd_post import launch
+from tadd_post.model import flat
 from tadd_post.seeds import insertion_seeds
 
 SEED = 15485863                        # seed_cup1 of replicate 1 (decks/lib/seeds.in)
@@ -22,7 +23,8 @@ CUPS = {1: dict(G=1.0e9, G_cv=0.3, hull=0.083, hull_cv=0.2),
 
 def draw_deck():
     """Two cups of 2000 kernels each on a lattice (no dynamics), with the per-cup
-    values as decks/lib/cup_preset.in sets them, drawn by the deck's own files."""
+    values as each cup's block of decks/in.tadd sets them, drawn by the deck's own lines (the
+    model's generator, tadd_post.model.flat)."""
     lines = ["atom_style granular", "atom_modify map array", "boundary f f f", "newton off",
              "communicate single vel yes", "units si", "processors * 1 1",
              "region box block 0 0.2 0 0.1 0 0.025 units box", "create_box 2 box",
@@ -34,7 +36,7 @@ def draw_deck():
         lines += [f"variable G_cup{k} equal {c['G']}", f"variable G_cv_cup{k} equal {c['G_cv']}",
                   f"variable hull_cup{k} equal {c['hull']}", f"variable hull_cv_cup{k} equal {c['hull_cv']}"]
     # 40 x 20 x 5 kernels 5 mm apart, the half x < 0.1 m cup 1
-    lines += ["include ${deck_dir}/lib/kernel_values.in", "lattice sc 0.005", "create_atoms 1 box",
+    lines += flat.kernel_values() + ["lattice sc 0.005", "create_atoms 1 box",
               "region half1 block 0 0.0975 0 0.1 0 0.025 units box",
               "group cup1 region half1", "group cup2 subtract all cup1",
               "set group cup2 type 2", "set group all diameter 0.002 density 1000",
@@ -43,7 +45,7 @@ def draw_deck():
               "fix m3 all property/global coefficientRestitution peratomtypepair 2 0.5 0.5 0.5 0.5",
               "fix m4 all property/global coefficientFriction peratomtypepair 2 0.4 0.65 0.65 0.65",
               "pair_style gran model hertz tangential history", "pair_coeff * *", "timestep 1e-5",
-              "run 0", "include ${deck_dir}/lib/kernel_draw.in",
+              "run 0", *flat.kernel_draw(2),
               'write_dump all custom kernels.txt id type f_kernel_G f_kernel_hull modify format "%d %d %.17g %.17g"']
     return "\n".join(lines) + "\n"
 

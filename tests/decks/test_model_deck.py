@@ -35,7 +35,7 @@ default = "3e8"
 range = ["0", "1e10"]
 '''
 # a column added to every cup's disk_cup{k}.txt: the count of grains on the disk once more,
-# as the variable cup_outputs.in defines beside it
+# as the variable each cup's block of the deck defines beside it
 NEW_COLUMN = ('  { name = "c_top_cup{k}", unit = "m", quantity = "top_m", meaning = "the highest '
               'grain centre" },\n')
 ADDED_COLUMN = ('  { name = "v_disk_contacts_cup{k}", unit = "grains", quantity = "overlap_again", '
@@ -55,7 +55,7 @@ def generated(tmp_path_factory):
     path = root / "experiment.toml"
     path.write_text(text)
     changed = generate.write(model.load(path), root)
-    assert "decks/lib/options.in" in changed and "decks/lib/cup_columns.in" in changed
+    assert "decks/in.tadd" in changed
     return root, path
 
 

@@ -7,7 +7,7 @@ import pytest
 
 from tadd_post import deck, model, readers
 from tadd_post.runs import Run
-from tadd_runner import QUICK, ROOT
+from tadd_runner import QUICK, ROOT, run_tadd
 
 #: every test here runs LIGGGHTS (make test-fast leaves them out)
 pytestmark = pytest.mark.liggghts
@@ -92,11 +92,35 @@ def _check_provenance(out, grains):
     decks, meshes = ROOT / "decks", ROOT / "build" / "meshes"
     expected = {"deck/in.tadd": decks / "in.tadd", "deck/calibration.in": decks / "calibration.in",
                 "meshes/geometry.in": meshes / "geometry.in"}
-    expected.update({f"deck/lib/{f.name}": f for f in (decks / "lib").glob("*.in")})
-    expected["deck/lib/sample.py"] = decks / "lib" / "sample.py"
+    expected.update({f"deck/lib/{f}": decks / "lib" / f
+                     for f in ("checks.in", "grain_defaults.in", "sample.py", "run_deck.py")})
     expected.update({f"deck/grains/{g}.in": decks / "grains" / f"{g}.in" for g in grains})
     expected.update({f"meshes/{m}": meshes / m for m in ("disk.stl", "cups.stl", "plate.stl")})
+    # the run's own deck and the sample it read
+    expected["run/deck/in.tadd"] = out / "deck" / "in.tadd"
+    expected.update({f"run/deck/{f.name}": f for f in (out / "deck").glob("sample_cup*.in")})
     assert prov.sha256 == {name: _sha256(path) for name, path in expected.items()}
+
+
+def test_a_run_folder_reruns_from_its_own_deck(tadd):
+    """RUN/deck/in.tadd is the deck the run ran with its options as defaults: rerun with only
+    -var out, it writes the same tables, byte for byte, at the same np."""
+    first = tadd("first", **dict(QUICK, cup2="millet", cup5="empty", rpm=1200, seed=2,
+                                 wall_friction=0.35))
+    copy = first.out / "deck" / "in.tadd"
+    text = copy.read_text()
+    assert "variable rpm                index 1200" in text and "variable cup5 " in text
+    assert (first.out / "deck" / "grains" / "millet.in").is_file()
+    again = tadd("again", deck=copy)
+    for name in ("removal.txt", "wear_split.txt", "contacts.txt", "sliding.txt", "forces.txt",
+                 "disk_cup1.txt", "run_info.txt", "stages.txt", "manifest.txt"):
+        assert (again.out / name).read_bytes() == (first.out / name).read_bytes(), name
+    info = dict(line.split(None, 1) for line in again.file("run_info.txt").splitlines()
+                if line and not line.startswith("#"))
+    assert info["rpm"] == "1200" and info["cup5"] == "empty" and info["seed"] == "2"
+    # its folder holds a run: the copy's default out is refused, nothing is overwritten
+    refused = run_tadd(first.out, deck=copy, expect_ok=False)
+    assert refused.returncode != 0 and "holds a previous run" in refused.output
 
 
 def test_without_abrasion_and_without_grain_pairs(tadd):

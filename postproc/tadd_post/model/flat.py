@@ -208,10 +208,11 @@ def _cup_grain(model: Model, k: int) -> List[str]:
         f'if "${{shear_modulus}} > 0" then "variable G_{c} equal ${{shear_modulus}}" '
         f'elif "${{grain_G_fitted}} > 0" "variable G_{c} equal ${{grain_G_fitted}}" '
         f'else "variable G_{c} equal ${{grain_G}}"',
-        f'require "${{grain_G_cv}} >= 0 && ${{grain_G_cv}} < 1 && ${{grain_hull_cv}} >= 0 && '
-        f'${{grain_hull_cv}} < 1" "the preset {preset} of {c} gives grain_G_cv ${{grain_G_cv}} and '
-        'grain_hull_cv ${grain_hull_cv}; each must be in [0, 1) (standard deviation / mean '
-        'between kernels; 0 = all equal)"',
+        *[f'require "${{{key}}} >= 0 && ${{{key}}} < 1" "the preset {preset} of {c} gives {key} '
+          f'${{{key}}}; it must be in [0, 1) (standard deviation / mean of the {what} between '
+          'kernels; 0 = all equal)"'
+          for key, what in (("grain_G_cv", "modulus of rigidity"),
+                            ("grain_hull_cv", "hull fraction"))],
         f"variable G_cv_{c}    equal ${{grain_G_cv}}",
         f"variable hull_cv_{c} equal ${{grain_hull_cv}}*${{hull_preset}}",
         f"variable spread_{c}  equal (${{grain_count}}>0)*((${{grain_G_cv}}>0)+"
@@ -503,15 +504,7 @@ def _generation(model: Model, n: int) -> List[str]:
     for k in cups:
         lines += _cup_fill(model, k, n)
     lines += [
-        "# the per-kernel modulus and hull fraction fix abrasive/wear reads (0: its type's "
-        "value), when a",
-        "# cup spreads them; kernelDraw is the scratch of their draw (LIGGGHTS sets a per-atom "
-        "value",
-        "# only after a run has followed its definition: the generation's run is that)",
-        'if "${kernel_spread} == 1" then &',
-        '  "fix kernel_G    all property/atom kernelShearModulus scalar yes yes no 0" &',
-        '  "fix kernel_hull all property/atom kernelHullFraction scalar yes no no 0" &',
-        '  "fix kernel_draw all property/atom kernelDraw scalar no no no 1"',
+        *kernel_values(),
         "dump meshes all mesh/vtk 1 ${out}/dump/mesh_*.vtk vel area disk cups plate",
         'if "${dump_steps} > 0" then &',
         '  "dump grains_vtk all custom/vtk ${dump_steps} ${out}/dump/grains_*.vtk id type v_cup '
@@ -551,7 +544,7 @@ def _generation(model: Model, n: int) -> List[str]:
         "label generated",
         'require "${n_have} == ${n_total}" "generation: only ${n_have} of ${n_total} grains '
         'found room in the cups after 30 waves; lower -var grains or -var sample_mass"']
-    lines += _kernel_draw(n)
+    lines += kernel_draw(n)
     lines += [
         "# every grain as generated: the dumps may fall before the last wave (the generation "
         "panel)",
@@ -566,7 +559,24 @@ def _generation(model: Model, n: int) -> List[str]:
     return lines
 
 
-def _kernel_draw(n: int) -> List[str]:
+def kernel_values() -> List[str]:
+    """The per-kernel values' fixes, defined before the first run (tests/decks/test_kernel_draw.py
+    runs these lines and those of :func:`kernel_draw`)."""
+    return [
+        "# the per-kernel modulus and hull fraction fix abrasive/wear reads (0: its type's "
+        "value), when a",
+        "# cup spreads them; kernelDraw is the scratch of their draw (LIGGGHTS sets a per-atom "
+        "value",
+        "# only after a run has followed its definition: the generation's run is that)",
+        'if "${kernel_spread} == 1" then &',
+        '  "fix kernel_G    all property/atom kernelShearModulus scalar yes yes no 0" &',
+        '  "fix kernel_hull all property/atom kernelHullFraction scalar yes no no 0" &',
+        '  "fix kernel_draw all property/atom kernelDraw scalar no no no 1"']
+
+
+def kernel_draw(n: int) -> List[str]:
+    """Each kernel's modulus and hull fraction drawn, for the cups 1 .. n whose preset spreads
+    them."""
     cups = range(1, n + 1)
     lines = [
         "# Each kernel's modulus of rigidity and hull fraction, for the cups whose preset "

@@ -6,8 +6,8 @@ np 1 and np 2. This script places them instead (random sequential addition, like
 uniform trial centres, kept when the grain lies inside the insertion cylinder and touches no
 grain placed before), from a stream of Python's Mersenne Twister keyed by the cup's seed, and
 writes LIGGGHTS commands that create them as single atoms: the same grains, positions and
-radii whatever the decomposition. decks/lib/cup_fill.in runs it for a cup's first wave and
-decks/lib/cup_refill.in for the later waves of a large sample (then with the grains already in
+radii whatever the decomposition. decks/in.tadd runs it for a cup's first wave and
+decks/in.tadd for the later waves of a large sample (then with the grains already in
 the cup, read from a write_dump file). Standard library only: the deck runs it with the
 system's python3.
 
@@ -22,10 +22,10 @@ import sys
 
 #: -var size_spread 1: three sizes of the same mean mass and spread, by number 1/6, 2/3, 1/6 at
 #: mass factors 1 -+ sqrt(3) cv (the three-point Gauss-Hermite rule of a normal spread), as
-#: decks/lib/cup_fill.in describes
+#: decks/in.tadd describes
 SPREAD_FRACTIONS = (1 / 6, 2 / 3, 1 / 6)
 #: trial centres for one grain before the wave stops (like insert/pack, which places what it can
-#: and leaves the rest to the deck's next wave, decks/lib/generation.in)
+#: and leaves the rest to the deck's next wave, decks/in.tadd)
 TRIES_PER_GRAIN = 2000
 
 

@@ -142,7 +142,7 @@ def check_values(deck_path: Path, out: Path, variables: Mapping[str, str], overw
                                           replace_hint))
 
 
-#: the deck's words for the output folder (decks/lib/out_refuse.in), for a direct deck run
+#: the deck's words for the output folder (decks/in.tadd), for a direct deck run
 _DECK_OUT_REFUSED = re.compile(r"^-var out (\S+) holds a previous run \(([^)]*)\): give another "
                                r"-var out, or -var overwrite 1 to replace it$")
 #: what tadd-post run offers instead of -var overwrite 1
@@ -252,7 +252,7 @@ class Progress:
         return 0.0
 
     def wait_steps(self) -> float:
-        """Steps of stage 3 spent on the still disk before the ramp (decks/lib/spin_up.in: the
+        """Steps of stage 3 spent on the still disk before the ramp (decks/in.tadd: the
         pad that makes the clock start on a multiple of output_every); 0 where the plan lacks
         output_every or the stage's first step is not known."""
         out = self.plan.get("output_every")

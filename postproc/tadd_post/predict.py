@@ -219,7 +219,7 @@ def run_variables(q: Question, seed: int, cups: int) -> Dict[str, str]:
     out = {f"cup{k}": q.grain for k in range(1, cups + 1)}
     output = min(OUTPUT_EVERY_S, q.time_s / 40.0)
     dump = min(DUMP_EVERY_S, q.time_s / 20.0)
-    # the contact tables average 1 ms windows (decks/lib/dehulling.in): whole milliseconds
+    # the contact tables average 1 ms windows (decks/in.tadd): whole milliseconds
     output_sim = max(round(output / q.speedup / 1e-3), 1) * 1e-3
     out.update(rpm=f"{q.rpm:.6g}", seed=str(seed), retention=f"{q.retention:.6g}",
                wear_speedup=f"{q.speedup:.6g}", output_every=f"{output_sim:.6g}",
@@ -252,7 +252,7 @@ def validated_kernels(cov, deck_path: Path = deck.DECK) -> Tuple[float, float]:
 
 def kernels_per_cup(q: Question, deck_path: Path = deck.DECK) -> int:
     """The kernels a cup of the question holds: -var sample_mass (g) over the preset's kernel
-    mass, else -var grains, else the preset's grain_count (decks/lib/options.in)."""
+    mass, else -var grains, else the preset's grain_count (decks/in.tadd)."""
     try:
         sample_g = float(q.extra.get("sample_mass", 0) or 0)
         grains = int(float(q.extra.get("grains", 0) or 0))

@@ -40,7 +40,7 @@ def test_flow_settings_run_and_counts_hold_together(tadd, np):
     assert (i["damping_reading"], float(i["wall_friction"])) == ("energy", 0.2)
     assert not (run.out / "disk_cup2.txt").exists()            # empty cups write no table
     # rows on output times, whatever dt: at the deck's dt 1e-4 s is not a whole number of steps
-    # (decks/lib/flow_sampling.in)
+    # (decks/in.tadd)
     out_steps = round(FLOW["output_every"] / float(i["dt"]))
     for k in (1, 4):
         rows = flow_rows(run, k)

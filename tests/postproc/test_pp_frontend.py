@@ -139,7 +139,7 @@ def test_follow_without_a_terminal_prints_a_line_per_stage():
 
 
 def test_the_spin_up_counts_its_wait_on_the_still_disk():
-    """decks/lib/spin_up.in waits on the still disk until the clock can start on a multiple
+    """decks/in.tadd waits on the still disk until the clock can start on a multiple
     of output_every, then ramps over spinup: stage 3 is both, and says so."""
     plan = dict(PLAN, output_every=0.5, rpm=1500.0)
     p = frontend.Progress(plan, clock=Clock())

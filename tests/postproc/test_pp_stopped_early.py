@@ -14,7 +14,7 @@ from tadd_post.runs import Run
 
 def _stopped_in_consolidation(tmp_path):
     """The fixture run as a run killed in its consolidation stage: no dehull_start_step in
-    run_info.txt (decks/lib/clock.in appends it when the dehulling begins), stages.txt up to
+    run_info.txt (decks/in.tadd appends it when the dehulling begins), stages.txt up to
     consolidation, no dump from step 10000 on, no grains_final.txt."""
     run = tmp_path / "stopped"
     shutil.copytree(RUN_SMALL, run)

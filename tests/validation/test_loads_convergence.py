@@ -48,9 +48,10 @@ def test_time_steps_at_the_same_fraction_of_the_rayleigh_time():
 
 def test_the_deck_copy_adds_an_every_1_fix_that_removes_nothing(tmp_path):
     copy = convergence.deck_copy(tmp_path)
-    wear = (copy / "lib" / "wear_fix.in").read_text()
-    assert wear.count("fix wear1 all abrasive/wear") == 1 and "scale 0" in wear and "every 1" in wear
-    assert wear.index("include ${wear_command}") < wear.index("include ${wear1_command}")
-    end = (copy / "lib" / "end.in").read_text()
-    assert "forces_every1.txt" in end and end.index("forces_every1.txt") < end.index('print "=== Done')
-    assert (ROOT / "decks" / "lib" / "wear_fix.in").read_text().count("wear1") == 0   # the deck itself untouched
+    deck = (copy / "in.tadd").read_text()
+    assert deck.count("fix wear1 all abrasive/wear") == 1
+    second = deck[deck.index("fix wear1 all"):]
+    assert "scale 0" in second.split("every 1")[0] and "every 1" in second
+    assert deck.index("fix wear all abrasive/wear") < deck.index("fix wear1 all abrasive/wear")
+    assert "forces_every1.txt" in deck and deck.index("forces_every1.txt") < deck.index('print "=== Done')
+    assert (ROOT / "decks" / "in.tadd").read_text().count("wear1") == 0   # the deck itself untouched

@@ -257,7 +257,7 @@ def summarise(results: pd.DataFrame) -> pd.DataFrame:
 def static_overlap(grain: str, youngs: float) -> float:
     """Hertz overlap (m) of a grain resting on the disk under its own weight only:
     delta = (3 m g / (4 E* sqrt(R)))^(2/3), E* of the grain (youngs, nu) and the disk
-    (10 youngs, nu 0.3), as decks/lib/materials.in sets them."""
+    (10 youngs, nu 0.3), as decks/in.tadd sets them."""
     radius, density = {"sorghum": (0.00179, 1265.0), "millet": (0.00125, 1035.0)}[grain]
     nu = 0.3
     e_star = 1.0 / ((1 - nu ** 2) / youngs + (1 - 0.3 ** 2) / (10 * youngs))

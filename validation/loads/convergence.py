@@ -6,8 +6,8 @@ rounded to 1 ms over a whole number of steps: 3.125e-5, 1.5625e-5 and 6.993e-6 s
 3 seeds a modulus. Each run measures the loads twice in the same trajectory: the deck's fix
 (removal, every 10 steps) and a second fix abrasive/wear with every 1 and scale 0 (it removes
 nothing, so the trajectory is the deck's: the check of --check). The second fix is added to a
-copy of decks/ (WORK/decks_every1: lib/wear_fix.in and lib/end.in with the lines of
-`every1_lines`), which the runs read through -var deck_dir.
+copy of decks/ (WORK/decks_every1: its in.tadd with the lines of `every1_lines` after the
+deck's fix abrasive/wear and before its last summary), which the runs run, with -var deck_dir.
 
 Per grain and kind of contact (disk, cup walls, cover plate, grain-grain): the loadings per
 kernel per second above 1e-8 ... 1e-4 J, the median and 99th percentile of each kernel's
@@ -42,19 +42,24 @@ THRESHOLDS = (1e-8, 1e-7, 1e-6, 1e-5, 1e-4)
 NCOLS = {"mesh": 3 + 7 * 4, "plane": 3 + 7 * 3}
 
 
+#: the deck's fix abrasive/wear: from its first line to the end of its command (decks/in.tadd)
+WEAR_FIX = ("fix wear all abrasive/wear", "every ${wear_every}")
+
+
+def _wear_fix(text: str) -> str:
+    start = text.index(WEAR_FIX[0])
+    return text[start:text.index(WEAR_FIX[1], start) + len(WEAR_FIX[1])]
+
+
 def every1_lines() -> tuple[str, str]:
-    """The lines added to the deck copy: the second fix after the deck's (lib/wear_fix.in), and
-    its per-kernel loads and histograms at the end (lib/end.in)."""
-    text = (ROOT / "decks" / "lib" / "wear_fix.in").read_text()
-    start = text.index("variable wear_command")
-    end = text.index("include ${wear_command}") + len("include ${wear_command}")
-    block = text[start:end]
-    for a, b in (("wear_command", "wear1_command"), ("deck/wear.in", "deck/wear1.in"),
-                 ("fix wear all", "fix wear1 all"), ("scale ${scale_run}", "scale 0"),
-                 ("every ${wear_every}", "every 1"), ("cup_of_wear", "cup_of_wear1"),
-                 ("hull_of_type", "hull_of_type1")):
+    """The lines added to the deck copy: the second fix after the deck's, and its per-kernel
+    loads and histograms before the deck's last summary."""
+    block = _wear_fix((ROOT / "decks" / "in.tadd").read_text())
+    for a, b in (("fix wear all", "fix wear1 all"), ("scale ${scale_run}", "scale 0"),
+                 ("every ${wear_every}", "every 1")):
         if a not in block:
-            raise SystemExit(f"decks/lib/wear_fix.in: '{a}' not found; the copy cannot add the every-1 fix")
+            raise SystemExit(f"decks/in.tadd: '{a}' not found in its fix abrasive/wear; the copy "
+                             "cannot add the every-1 fix")
         block = block.replace(a, b)
     columns = {k: " ".join(f"f_wear1[{c}]" for c in range(1, n + 1)) for k, n in NCOLS.items()}
     end_lines = ("write_dump all custom ${out}/forces_final_every1.txt id type v_cup "
@@ -71,25 +76,24 @@ def deck_copy(work: Path) -> Path:
     shutil.rmtree(target, ignore_errors=True)
     shutil.copytree(ROOT / "decks", target)
     fix_lines, end_lines = every1_lines()
-    wear = target / "lib" / "wear_fix.in"
-    text = wear.read_text()
-    at = text.index("include ${wear_command}") + len("include ${wear_command}")
-    wear.write_text(text[:at] + fix_lines + text[at:])
-    end = target / "lib" / "end.in"
-    text = end.read_text()
+    deck = target / "in.tadd"
+    text = deck.read_text()
+    at = text.index(_wear_fix(text)) + len(_wear_fix(text))
+    text = text[:at] + fix_lines + text[at:]
     at = text.index('print "=== Done')
-    end.write_text(text[:at] + end_lines + text[at:])
+    deck.write_text(text[:at] + end_lines + text[at:])
     return target
 
 
 def dt_of(youngs: float) -> float:
     """dt at the same fraction of the Rayleigh time (which goes as E^-1/2), rounded to 1 ms over
-    a whole number of steps: the deck samples its tables every ms (lib/dehulling.in)."""
+    a whole number of steps: the deck samples its tables every ms (decks/in.tadd, section 8)."""
     return 1e-3 / round(1e-3 / (DT_AT_5E6 * math.sqrt(5e6 / youngs)))
 
 
 def command(out: Path, youngs: float, seed: int, retention: float, deck_dir: Path | None) -> list[str]:
-    cmd = [str(LAUNCHER), "-in", "decks/in.tadd", "-log", "none", "-echo", "none", "-var", "out", str(out),
+    deck = "decks/in.tadd" if deck_dir is None else str(deck_dir / "in.tadd")
+    cmd = [str(LAUNCHER), "-in", deck, "-log", "none", "-echo", "none", "-var", "out", str(out),
            "-var", "retention", f"{retention:g}", "-var", "youngs", f"{youngs:g}", "-var", "dt", f"{dt_of(youngs):.10g}",
            "-var", "seed", str(seed), "-var", "dump_every", "0"]
     if deck_dir is not None:

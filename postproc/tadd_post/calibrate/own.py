@@ -10,7 +10,7 @@ mill); per step or per time (one cap per step, per tau) it goes as alpha^2 ~ G^(
 dynamics do not use G (they take the softened -var youngs), so a run at G_run gives every grain's
 demand at G as D (G_run/G)^n, n = 1 or 4/3, and the hull rule of :mod:`.law` does the rest,
 as in :mod:`.multi`. The fitted value is written beside the lab's, never over it: the preset's
-``grain_G_fitted`` (decks/grains/NAME.in), which the deck then takes (decks/lib/cup_preset.in).
+``grain_G_fitted`` (decks/grains/NAME.in), which the deck then takes (decks/in.tadd).
 
 A measured AHI (the time to remove 1 % in the lab's TADD) is the experiment point "1 % at AHI
 s": ``--ahi GRAIN=SECONDS`` makes it a target of its own."""

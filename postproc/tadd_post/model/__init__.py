@@ -302,7 +302,7 @@ class Model:
 
     def cup_angle(self, k: int, n_cups: int, phase_deg: float) -> float:
         """Cup k's angle from +x, radians, on a mill of n_cups whose cup 1 stands at phase_deg
-        (the model's rule; the deck's phase is phase_deg*PI/180, decks/lib/geometry.in)."""
+        (the model's rule; the deck's phase is phase_deg*PI/180, decks/in.tadd)."""
         return self.mill["cup_angle"]["angle"].of(k=k, n_cups=n_cups,
                                                   phase=phase_deg * math.pi / 180)
 

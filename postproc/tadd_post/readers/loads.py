@@ -33,7 +33,7 @@ VALUES = {
 }
 __getattr__ = _model.module_values(__name__, VALUES)
 
-#: the kinds: the walls' meshes in the deck's order (decks/lib/walls.in), then grain-grain
+#: the kinds: the walls' meshes in the deck's order (decks/in.tadd), then grain-grain
 LOAD_KINDS = {2: ("disk", "cup walls", "grain-grain"),
               3: ("disk", "cup walls", "cover plate", "grain-grain")}
 

@@ -278,7 +278,7 @@ def read_run_info(path) -> RunInfo:
             raise FileFormatError(path, f"cup{k} is empty but {key} is {grains[k]}")
         if g != EMPTY and grains[k] == 0:
             raise FileFormatError(path, f"cup{k} holds {g} but {key} is 0")
-    # dehull_start_step is appended when the dehulling begins (decks/lib/clock.in): a run
+    # dehull_start_step is appended when the dehulling begins (decks/in.tadd): a run
     # stopped before that has none
     required = ("rpm", "retention", "scale", "dt")
     missing = [k for k in required if k not in kv]

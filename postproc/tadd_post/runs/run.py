@@ -132,7 +132,7 @@ class Run(RunTables, RunGrains):
 
     def removal_pooled(self) -> pd.DataFrame:
         """% removed over all cups of a grain, by mass (the deck's ``v_pct_<grain>``, the one
-        definition: decks/lib/cup_outputs.in): ``step t_s grain pct_removed``. The deck writes
+        definition: decks/in.tadd): ``step t_s grain pct_removed``. The deck writes
         the column for every grain of a run; only a run folder written before that lacks it for
         a grain of the user's own, which then gets the mean of its cups (the pooled value while
         its cups hold the same number of the same grains)."""

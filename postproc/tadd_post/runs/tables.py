@@ -39,7 +39,7 @@ def _kernel_load_columns(m) -> dict:
 
 #: the model's layouts, read when used (:func:`tadd_post.model.module_values`): WEAR_SOURCES,
 #: FINAL_COLUMNS, KERNEL_LOAD_COLUMNS as above; DISK_COLUMNS and DISK_QUANTITIES, the columns
-#: of decks/lib/cup_outputs.in's disk_cupK.txt and what they are
+#: of decks/in.tadd's disk_cupK.txt and what they are
 VALUES = {
     "WEAR_SOURCES": _wear_sources,
     "FINAL_COLUMNS": _final_columns,

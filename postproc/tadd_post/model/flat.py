@@ -21,9 +21,14 @@ from __future__ import annotations
 
 from typing import List
 
-from . import Model, Option
+from . import Model
 from .. import seeds
-from . import generate as g
+from .generate.checks import _require
+from .generate.grains import preset_checks_in
+from .generate.options import _doc, _variable, speed_presets
+from .generate.outputs import (_split, _tables, manifest_cup_in, manifest_grain_in, manifest_in,
+                               out_clean_in, out_refuse_in)
+from .generate.text import HEADER, WIDTH, _comment
 
 #: what the deck's run writes as its own copy, beside the includes it read
 RUN_DECK = "deck/in.tadd"
@@ -31,8 +36,8 @@ RUN_DECK = "deck/in.tadd"
 
 def _block(title: str, why: str = "") -> List[str]:
     head = f"# ---- {title} "
-    lines = ["", head + "-" * max(4, g.WIDTH - len(head))]
-    return lines + (g._comment(why) if why else [])
+    lines = ["", head + "-" * max(4, WIDTH - len(head))]
+    return lines + (_comment(why) if why else [])
 
 
 def _cups_default(model: Model, n: int) -> List[str]:
@@ -52,13 +57,13 @@ def _options(model: Model, n: int) -> List[str]:
                    "docs/options.md has them all, `tadd-post run --list` lists them.")
     cups = [o for o in opts if o.name.startswith("cup") and o.name[3:].isdigit()]
     grains = _cups_default(model, n)
-    lines += g._comment(f"cup1 .. cup{n}: {cups[0].meaning} (sorghum, millet, empty, or a "
+    lines += _comment(f"cup1 .. cup{n}: {cups[0].meaning} (sorghum, millet, empty, or a "
                         "preset of your own in decks/grains/NAME.in)")
-    lines += [g._variable(f"cup{k}", grains[k - 1]) for k in range(1, n + 1)]
+    lines += [_variable(f"cup{k}", grains[k - 1]) for k in range(1, n + 1)]
     if n < model.max_cups:
         extra = range(n + 1, model.max_cups + 1)
         lines += [f"# this mill has {n} cups: cup{n + 1} .. cup{model.max_cups} stay empty"]
-        lines += [g._variable(f"cup{k}", "empty") for k in extra]
+        lines += [_variable(f"cup{k}", "empty") for k in extra]
         lines.append(f"require one_of {''.join(f'${{cup{k}}}' for k in extra)} "
                      f"{'empty' * len(extra)} \"-var cup{n + 1} .. cup{model.max_cups} must stay "
                      f"empty: this deck's mill has {n} cups; make meshes N_CUPS=... writes the "
@@ -66,34 +71,34 @@ def _options(model: Model, n: int) -> List[str]:
     plain = [o for o in opts if o not in cups and not o.default_from and not o.speed
              and o.name not in ("speed", "deck_dir")]
     for o in plain:
-        lines += [*g._comment(g._doc(o)), g._variable(o.name, o.default)]
+        lines += [*_comment(_doc(o)), _variable(o.name, o.default)]
     speed = model.options.get("speed")
     if speed is not None:
-        presets = g.speed_presets(model)
-        lines += [*g._comment(g._doc(speed)), g._variable("speed", speed.default),
-                  g._require(speed)[0],
+        presets = speed_presets(model)
+        lines += [*_comment(_doc(speed)), _variable("speed", speed.default),
+                  _require(speed)[0],
                   "# the preset's values go first, so that a -var of one setting still wins",
                   f"variable speed_is_${{speed}} index 1"]
         for p in presets:
             if p == speed.default:
                 continue
             lines.append(f"variable speed_is_{p} index 0")
-            sets = [g._variable(o.name, o.speed[p]).replace("  ", " ") for o in opts
+            sets = [_variable(o.name, o.speed[p]).replace("  ", " ") for o in opts
                     if p in o.speed]
             sets = [" ".join(s.split()) for s in sets]
             lines.append(f'if "${{speed_is_{p}}} == 1" then &')
             lines += [f'  "{s}" &' for s in sets[:-1]] + [f'  "{sets[-1]}"']
         for o in opts:
             if o.speed:
-                lines += [*g._comment(g._doc(o) + f" [{o.default_text()}]"),
-                          g._variable(o.name, o.default)]
+                lines += [*_comment(_doc(o) + f" [{o.default_text()}]"),
+                          _variable(o.name, o.default)]
     calibrated = [o for o in opts if o.default_from == "calibration"]
     if calibrated:
-        lines += g._comment("the abrasive's calibration (tadd-post calibrate rewrites it): "
+        lines += _comment("the abrasive's calibration (tadd-post calibrate rewrites it): "
                             + ", ".join(o.name for o in calibrated) + "; -var on the command "
                             "line overrides each; the defaults of a calibration that lacks one:")
         lines.append("include ${deck_dir}/calibration.in")
-        lines += [g._variable(o.name, o.fallback) for o in calibrated if o.fallback is not None]
+        lines += [_variable(o.name, o.fallback) for o in calibrated if o.fallback is not None]
     return lines
 
 
@@ -140,7 +145,7 @@ def _checks(model: Model, n: int) -> List[str]:
     for o in model.options.values():
         if o.default_from == "meshes":
             m, name = o.mesh, o.name
-            lines.append(g._variable(name, f"${{{m}}}"))
+            lines.append(_variable(name, f"${{{m}}}"))
             flag = name.upper()
             lines.append(f'require "${{{name}}} == ${{{m}}}" "-var {name} ${{{name}}}'
                          f'{" m" if o.unit == "m" else ""}: the meshes in ${{mesh_dir}} have '
@@ -168,7 +173,7 @@ def _cup_grain(model: Model, k: int) -> List[str]:
     grain = f"${{{c}}}"
     preset = f"${{deck_dir}}/grains/{grain}.in"
     # the ranges of a preset's keys (the model's, as tadd_post.deck.preset holds them)
-    checks = [ln.replace("${grain}", grain) for ln in g.preset_checks_in(model).splitlines()
+    checks = [ln.replace("${grain}", grain) for ln in preset_checks_in(model).splitlines()
               if ln.startswith("require")]
     return [
         f"# cup {k}",
@@ -253,8 +258,8 @@ def _grains(model: Model, n: int) -> List[str]:
 def _out_folder(model: Model) -> List[str]:
     lines = _block("3. The run folder -var out: never over a previous run, nor mixed with one",
                    "-var overwrite 1 replaces it: its outputs are deleted first.")
-    refuse = [ln for ln in g.out_refuse_in(model).splitlines() if ln.startswith("require")]
-    clean = [ln for ln in g.out_clean_in(model).splitlines() if ln.startswith("shell")]
+    refuse = [ln for ln in out_refuse_in(model).splitlines() if ln.startswith("require")]
+    clean = [ln for ln in out_clean_in(model).splitlines() if ln.startswith("shell")]
     lines.append('if "${overwrite} == 0" then &')
     lines += [f'  "{_q(ln)}" &' for ln in refuse[:-1]] + [f'  "{_q(refuse[-1])}"']
     lines.append('if "${overwrite} == 1 && ${check_only} == 0" then &')
@@ -313,11 +318,11 @@ def _info_prints(model: Model, n: int) -> List[str]:
 
 
 def _manifest(model: Model, n: int) -> List[str]:
-    out = [ln for ln in g.manifest_in(model).splitlines() if ln.startswith("print")]
+    out = [ln for ln in manifest_in(model).splitlines() if ln.startswith("print")]
     for k in range(1, n + 1):
-        out += [ln.replace("${k}", str(k)) for ln in g.manifest_cup_in(model).splitlines()
+        out += [ln.replace("${k}", str(k)) for ln in manifest_cup_in(model).splitlines()
                 if ln.startswith("print")]
-    grain_rows = [ln for ln in g.manifest_grain_in(model).splitlines() if ln.startswith("print")]
+    grain_rows = [ln for ln in manifest_grain_in(model).splitlines() if ln.startswith("print")]
     for k in range(1, n + 1):
         rows = [_q(r.replace("${grain}", f"${{cup{k}}}")) for r in grain_rows]
         out.append(f'if "${{first_of_grain_cup{k}}} == 1" then '
@@ -726,7 +731,7 @@ def _flow_sampling() -> List[str]:
 def _cup_outputs(model: Model, k: int) -> List[str]:
     c = f"cup{k}"
     grain = f"${{{c}}}"
-    table = next(o for o in g._tables(model) if o.per_cup)
+    table = next(o for o in _tables(model) if o.per_cup)
     cols = " ".join(col.name.replace("{k}", str(k)) for col in table.columns
                     if col.name != "TimeStep")
     return [
@@ -784,10 +789,10 @@ def _spin_up(n: int) -> List[str]:
 
 def _dehulling(model: Model, n: int) -> List[str]:
     cups = range(1, n + 1)
-    tables = {o.file: o for o in g._tables(model)}
+    tables = {o.file: o for o in _tables(model)}
 
     def names(file, cup_cols=True, after=True):
-        before, block, rest = g._split(tables[file])
+        before, block, rest = _split(tables[file])
         words = [c.name for c in before]
         if cup_cols:
             words += [c.name.replace("{k}", str(k)) for k in cups for c in block]
@@ -936,8 +941,8 @@ def _breakage_outputs(model: Model, n: int, columns: str) -> List[str]:
 
 def _end(model: Model, n: int) -> List[str]:
     cups = range(1, n + 1)
-    tables = {o.file: o for o in g._tables(model)}
-    before, block, rest = g._split(tables["removal.txt"])
+    tables = {o.file: o for o in _tables(model)}
+    before, block, rest = _split(tables["removal.txt"])
     removal = " ".join([c.name for c in before]
                        + [c.name.replace("{k}", str(k)) for k in cups for c in block]
                        + [c.name for c in rest])
@@ -996,7 +1001,7 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
     """The flat deck of a mill of ``n_cups`` cups; ``deck_file`` is where it lies (the deck
     copies itself from there into each run folder)."""
     lines = [
-        "# " + "=" * (g.WIDTH - 2),
+        "# " + "=" * (WIDTH - 2),
         f"# TADD: abrasive dehulling of sorghum and millet in a Tangential Abrasive Dehulling "
         f"Device of {n_cups} cups",
         "# (the experiment of \"Discrete element modelling of the abrasive dehulling process of "
@@ -1004,7 +1009,7 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
         "# millet\", Tables 1-3). Plain LIGGGHTS, top to bottom one block per stage, each cup's "
         "block",
         "# written out.",
-        f"# {g.HEADER}",
+        f"# {HEADER}",
         f"# (postproc/tadd_post/model/flat.py, for the mill of {n_cups} cups).",
         "#",
         "# Run from the repository root (after `make`):",
@@ -1019,7 +1024,7 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
         "#   build/liggghts-abrasion -in OUT/deck/in.tadd -var out NEW",
         "# reruns it to the same tables at the same np; provenance.txt has the sha256 of each "
         "file.",
-        "# " + "=" * (g.WIDTH - 2),
+        "# " + "=" * (WIDTH - 2),
         "",
         "variable deck_dir  index decks",
         f"variable deck_file index {deck_file}"]

@@ -351,3 +351,35 @@ def test_the_cup_angle_rule_is_the_models_alone(tmp_path, monkeypatch):
         'angle = "phase + (k-1)*2*PI/n_cups"', 'angle = "phase + __import__(1)"', 1))
     with pytest.raises(FileFormatError, match=re.escape("[mill] cup_angle angle")):
         model.load(bad)
+
+
+def test_the_deck_is_the_default_mills_flat_deck():
+    """decks/in.tadd is what the model writes for the default mill (make model), and flat: it
+    includes only the option checks, the calibration, the meshes' geometry, the grain presets
+    (after their defaults) and the samples' placements; no command is written by print for it to
+    read; no variable is defined twice (but an option's index default, which the speed preset
+    gives first); every jump has its label."""
+    m = model.default()
+    text = (ROOT / "decks" / "in.tadd").read_text()
+    assert text == generate.files(m, ROOT)["decks/in.tadd"]
+    assert f"mill of {m.n_cups} cups" in text
+    commands = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    includes = {re.sub(r"cup\d+", "cupK", ln.split(None, 1)[1]) for ln in commands
+                if ln.startswith("include")}
+    assert includes == {"${deck_dir}/lib/checks.in", "${deck_dir}/calibration.in",
+                        "${mesh_dir}/geometry.in", "${deck_dir}/lib/grain_defaults.in",
+                        "${deck_dir}/grains/${cupK}.in", "${out}/deck/sample_cupK.in"}
+    assert not [ln for ln in commands if ln.startswith("print") and "/deck/" in ln]
+    names = re.findall(r"^\s*variable (\S+) ", text, re.M)
+    assert sorted({n for n in names if names.count(n) > 1}) == []
+    in_if = set(re.findall(r'"variable (\S+) ', text)) & set(names)
+    assert in_if == set(deck.speed_preset("reference"))
+    assert all(re.search(rf"^\s*variable {n}\s+index ", text, re.M) for n in in_if)
+    labels = set(re.findall(r"^\s*label (\S+)", text, re.M))
+    assert set(re.findall(r'jump SELF (\w+)', text)) == labels
+    # each cup's block written out: its group, region, placement and table
+    for k in range(1, m.n_cups + 1):
+        for what in (f"group cup{k} region nowhere", f"region cup_all{k} cylinder",
+                     f"--cup {k} --wave 1", f"file ${{out}}/disk_cup{k}.txt"):
+            assert what in text, (k, what)
+    assert f"group cup{m.n_cups + 1} " not in text

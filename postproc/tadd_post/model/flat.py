@@ -30,8 +30,8 @@ from .generate.outputs import (_split, _tables, manifest_cup_in, manifest_grain_
                                out_clean_in, out_refuse_in)
 from .generate.text import HEADER, WIDTH, _comment
 
-#: what the deck's run writes as its own copy, beside the includes it read
-RUN_DECK = "deck/in.tadd"
+#: MINSTD's modulus, 2^31 - 1: the kernels' random stream (kernel_draw)
+M = 2147483647
 
 
 def _block(title: str, why: str = "") -> List[str]:
@@ -597,37 +597,27 @@ def kernel_draw(n: int) -> List[str]:
         "# in exact integer arithmetic in doubles: a kernel has the same values at any np.",
         'if "${kernel_spread} == 0" then "jump SELF kernel_draw_done"',
         "variable kernel_M    equal 2147483647",
-        "variable kernel_x0   equal ${seed_cup1}",
-        "# a b mod M for a, b < M, each term below 2^48",
-        "variable kernel_mul  equal ((v_kernel_a*floor(v_kernel_b/65536))%v_kernel_M*65536+"
-        "v_kernel_a*(v_kernel_b%65536))%v_kernel_M",
-        "variable kernel_a    equal ${kernel_x0}",
-        "variable kernel_b    equal 16807",
-        "variable kernel_s0   equal ${kernel_x0}",
-        "variable kernel_s1   equal $(v_kernel_mul)",
-        "variable kernel_a    equal ${kernel_s1}",
-        "variable kernel_s2   equal $(v_kernel_mul)",
-        "variable kernel_a    equal ${kernel_s2}",
-        "variable kernel_s3   equal $(v_kernel_mul)",
-        "# 16807^4 mod M, the step from one kernel to the next: (16807^2)^2, 16807^2 = "
-        "282475249 < M",
-        "variable kernel_a    equal 282475249",
-        "variable kernel_b    equal 282475249",
-        "variable kernel_p    equal $(v_kernel_mul)",
+        "# the stream's start of each number j: s_j = x_0 16807^j mod M (a b mod M for a, b < M "
+        "as",
+        "# (a floor(b/2^16) mod M) 2^16 + a (b mod 2^16), each term below 2^48)",
+        "variable kernel_s0   equal ${seed_cup1}",
+        *[f"variable kernel_s{j}   equal ((${{seed_cup1}}*floor({c}/65536))%${{kernel_M}}*65536+"
+          f"${{seed_cup1}}*({c}%65536))%${{kernel_M}}"
+          for j, c in ((1, 16807), (2, pow(16807, 2, M)), (3, pow(16807, 3, M)))],
         'require "$(count(all)) < 16777216" "the stream of the kernels takes IDs below 16777216 '
         '(24 bits); this run has $(count(all)) grains"',
-        "variable kernel_2b  equal 1",
-        "variable kernel_bit loop 24",
+        "# y = (16807^4)^id mod M for every kernel, bit b of its ID at a time (16807^(4 2^b) mod M, "
+        "worked",
+        "# out by the model's generator), in the scratch per-atom value kernelDraw (1 to start "
+        "with)",
+        "variable kernel_2b index " + " ".join(str(2 ** b) for b in range(24)),
+        "variable kernel_pb index " + " ".join(str(pow(16807, 4 * 2 ** b, M)) for b in range(24)),
         "label kernel_bit_step",
-        "  variable kernel_factor atom 1+(floor(id/${kernel_2b})%2)*(${kernel_p}-1)",
+        "  variable kernel_factor atom 1+(floor(id/${kernel_2b})%2)*(${kernel_pb}-1)",
         "  variable kernel_step   atom ((f_kernel_draw*floor(v_kernel_factor/65536))%"
         "${kernel_M}*65536+f_kernel_draw*(v_kernel_factor%65536))%${kernel_M}",
         "  set group all property/atom kernelDraw v_kernel_step",
-        "  variable kernel_a  equal ${kernel_p}",
-        "  variable kernel_b  equal ${kernel_p}",
-        "  variable kernel_p  equal $(v_kernel_mul)",
-        "  variable kernel_2b equal $(2*v_kernel_2b)",
-        "  next kernel_bit",
+        "  next kernel_2b kernel_pb",
         "jump SELF kernel_bit_step"]
     for j in range(4):
         lines.append(f"variable kernel_u{j}  atom ((${{kernel_s{j}}}*floor(f_kernel_draw/65536))"
@@ -700,20 +690,24 @@ def _flow_sampling() -> List[str]:
         "# falls on an output time whatever dt is",
         "variable out_full    equal round(${output_every}/${dt})",
         "variable touch_full  equal round(0.01/${dt})",
-        "variable window_try  equal ${touch_full}*(${touch_full}<=${out_full})+${out_full}*"
+        "variable window_start equal ${touch_full}*(${touch_full}<=${out_full})+${out_full}*"
         "(${out_full}<${touch_full})",
+        "variable window_d loop ${window_start}",
         "label window_divisor",
+        "  variable window_try  equal ${window_start}-${window_d}+1",
         "  variable window_rest equal ${out_full}%${window_try}",
         '  if "${window_rest} == 0" then "jump SELF window_found"',
-        "  variable window_try equal ${window_try}-1",
+        "  next window_d",
         "jump SELF window_divisor",
         "label window_found",
         "variable touch_steps equal ${window_try}",
-        "variable every_try   equal floor(1.25e-4/${dt}+1e-9)+(floor(1.25e-4/${dt}+1e-9)<1)",
+        "variable every_start equal floor(1.25e-4/${dt}+1e-9)+(floor(1.25e-4/${dt}+1e-9)<1)",
+        "variable every_d loop ${every_start}",
         "label every_divisor",
+        "  variable every_try  equal ${every_start}-${every_d}+1",
         "  variable every_rest equal ${touch_steps}%${every_try}",
         '  if "${every_rest} == 0" then "jump SELF every_found"',
-        "  variable every_try equal ${every_try}-1",
+        "  next every_d",
         "jump SELF every_divisor",
         "label every_found",
         "variable touch_every  equal ${every_try}",

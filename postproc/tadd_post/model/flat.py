@@ -994,6 +994,8 @@ def _end(model: Model, n: int) -> List[str]:
 def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> str:
     """The flat deck of a mill of ``n_cups`` cups; ``deck_file`` is where it lies (the deck
     copies itself from there into each run folder)."""
+    here = ("decks/in.tadd" if deck_file.startswith("${deck_dir}") else
+            deck_file.replace("${mesh_dir}", "MESH_DIR") + " -var mesh_dir MESH_DIR")
     lines = [
         "# " + "=" * (WIDTH - 2),
         f"# TADD: abrasive dehulling of sorghum and millet in a Tangential Abrasive Dehulling "
@@ -1007,8 +1009,8 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
         f"# (postproc/tadd_post/model/flat.py, for the mill of {n_cups} cups).",
         "#",
         "# Run from the repository root (after `make`):",
-        "#   build/liggghts-abrasion -in decks/in.tadd",
-        "#   mpirun -np 2 build/liggghts-abrasion -in decks/in.tadd -var retention 30 -var out "
+        f"#   build/liggghts-abrasion -in {here}",
+        f"#   mpirun -np 2 build/liggghts-abrasion -in {here} -var retention 30 -var out "
         "runs/r30",
         "# Every option is a -var NAME VALUE (section 0; docs/options.md). Each run folder keeps "
         "the deck",

@@ -28,7 +28,7 @@ def runs(tadd):
 def test_breakage_off_defines_no_fix_and_writes_no_table(runs):
     off = runs["off"]
     assert not (off.out / "breakage.txt").exists()
-    assert not (off.out / "deck" / "breakage.in").exists()
+    assert "variable breakage           index 0" in off.file("deck/in.tadd")   # the run's deck
     assert "kernel/breakage" not in off.file("log.liggghts")
 
 
@@ -58,7 +58,10 @@ def test_weak_kernels_break_and_the_tables_add_up(runs):
     fines = run.fines()
     assert (fines["removed_pct"] == fines["bran_pct"] + fines["fines_pct"]).all()
     assert fines["fines_pct"].iloc[-1] == last["v_fines_pct_all"]
-    assert "kernel/breakage" in runs["weak"].file("deck/breakage.in")
+    # the run's own deck reruns it with breakage on and the weak kernels
+    deck = runs["weak"].file("deck/in.tadd")
+    assert "variable breakage           index 1" in deck
+    assert "variable fracture_energy    index 0.02" in deck
 
 
 def test_the_weak_runs_mass_balance_closes_and_is_the_initial_mass(runs):

@@ -77,7 +77,7 @@ def test_cups_that_do_not_fit_are_refused(tmp_path):
 def test_a_cup_the_mill_does_not_have_is_refused(tadd):
     run = tadd("cup7", expect_ok=False, cup7="sorghum", check_only=1)
     assert run.returncode != 0
-    assert "-var cup7 .. cup12 must stay empty: this deck's mill has 6 cups" in run.output
+    assert "-var cup7 .. cup12 must stay empty: this deck is that of a mill of 6 cups" in run.output
     run = tadd("n8", expect_ok=False, n_cups=8, check_only=1)
     assert run.returncode != 0 and "-var n_cups 8: the meshes in" in run.output
     assert "have 6 cups" in run.output

@@ -66,8 +66,8 @@ def _options(model: Model, n: int) -> List[str]:
         lines += [_variable(f"cup{k}", "empty") for k in extra]
         lines.append(f"require one_of {''.join(f'${{cup{k}}}' for k in extra)} "
                      f"{'empty' * len(extra)} \"-var cup{n + 1} .. cup{model.max_cups} must stay "
-                     f"empty: this deck's mill has {n} cups; make meshes N_CUPS=... writes the "
-                     "deck of a mill of more beside its meshes, MESH_DIR/in.tadd\"")
+                     f"empty: this deck is that of a mill of {n} cups; make meshes N_CUPS=... "
+                     "writes the deck of a mill of more beside its meshes, MESH_DIR/in.tadd\"")
     plain = [o for o in opts if o not in cups and not o.default_from and not o.speed
              and o.name not in ("speed", "deck_dir")]
     for o in plain:

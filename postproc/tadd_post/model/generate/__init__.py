@@ -3,10 +3,10 @@
 :func:`files` returns every generated file's path (relative to the repository) and text;
 :func:`write` writes them, :func:`stale` lists those whose committed text differs.
 
-One module per concern: :mod:`.options` (the options' defaults, the speed presets, the
-calibration's defaults), :mod:`.checks` (the options' checks), :mod:`.cups` (the cups, their
-loop and the cup-angle rule, for the deck and for make meshes), :mod:`.outputs` (run_info.txt,
-the tables' columns, the manifest, the run folder's cleanup), :mod:`.grains` (the grain
+The deck itself, ``decks/in.tadd``, is :mod:`tadd_post.model.flat`'s. One module per concern:
+:mod:`.options` (the speed presets and the options' text), :mod:`.checks` (the options'
+checks), :mod:`.cups` (the cup count and the cup-angle rule for make meshes), :mod:`.outputs`
+(the tables' columns, the manifest, the run folder's cleanup), :mod:`.grains` (the grain
 presets), :mod:`.docs` (docs/options.md), :mod:`.decks` (the other decks) and :mod:`.loads_h`
 (the C++ header of the loads' layout); :mod:`.text` holds what they share.
 """
@@ -19,30 +19,23 @@ from typing import Dict, List
 from .. import Model
 from ... import seeds
 from .checks import checks_in
-from .cups import (cup_angle_geo, cup_angle_in, cup_angle_mk, cups_in, each_cup_in,
-                   limits_mk)
+from .cups import cup_angle_geo, cup_angle_mk, limits_mk
 from .decks import (deck_checks_in, deck_columns_in, deck_files, deck_options_in,
                     deck_out_clean_in, deck_run_info_in)
 from .docs import options_md
 from .grains import grain_defaults_in, grain_table, grains_readme, preset_checks_in
 from .loads_h import loads_layout_h
-from .options import calibration_defaults_in, options_in, speed_in, speed_presets
-from .outputs import (cup_columns_in, manifest_cup_in, manifest_grain_in, manifest_in,
-                      out_clean_in, out_refuse_in, output_columns_cup_in,
-                      output_columns_grain_in, output_columns_in, run_info_cup_in,
-                      run_info_in)
+from .options import speed_presets
+from .outputs import manifest_cup_in, manifest_grain_in, manifest_in, out_clean_in, out_refuse_in
 from .text import HEADER, TABLE_BEGIN, TABLE_END, WIDTH, ModelError
 
 #: what ``tadd_post.model.generate`` offers: the writers of each file, and files/write/stale
 __all__ = ["HEADER", "TABLE_BEGIN", "TABLE_END", "WIDTH", "ModelError",
-           "calibration_defaults_in", "checks_in", "cup_angle_geo", "cup_angle_in",
-           "cup_angle_mk", "cup_columns_in", "cups_in", "deck_checks_in", "deck_columns_in",
+           "checks_in", "cup_angle_geo", "cup_angle_mk", "deck_checks_in", "deck_columns_in",
            "deck_files", "deck_options_in", "deck_out_clean_in", "deck_run_info_in",
-           "each_cup_in", "grain_defaults_in", "grain_table", "grains_readme", "limits_mk",
+           "grain_defaults_in", "grain_table", "grains_readme", "limits_mk",
            "loads_layout_h", "manifest_cup_in", "manifest_grain_in", "manifest_in",
-           "options_in", "options_md", "out_clean_in", "out_refuse_in",
-           "output_columns_cup_in", "output_columns_grain_in", "output_columns_in",
-           "preset_checks_in", "run_info_cup_in", "run_info_in", "speed_in", "speed_presets",
+           "options_md", "out_clean_in", "out_refuse_in", "preset_checks_in", "speed_presets",
            "files", "write", "stale"]
 
 

@@ -12,8 +12,8 @@ from .text import TABLE_BEGIN, TABLE_END, ModelError, _comment, _head
 # --------------------------------------------------------------------------------------------
 
 def grain_defaults_in(model: Model) -> str:
-    lines = _head("Defaults of the optional keys of a grain preset (decks/lib/cup_preset.in "
-                  "includes this before the preset, so that no other cup's value lingers).")
+    lines = _head("Defaults of the optional keys of a grain preset (decks/in.tadd includes "
+                  "this before each cup's preset, so that no other cup's value lingers).")
     for k in model.grain_keys.values():
         if not k.required:
             lines += [*_comment(f"{k.name}: {k.meaning}"),
@@ -22,8 +22,8 @@ def grain_defaults_in(model: Model) -> str:
 
 
 def preset_checks_in(model: Model) -> str:
-    """The deck's checks of a preset's keys whose range it needs (decks/lib/cup_preset.in and
-    decks/dehuller/in.slice include it after the preset)."""
+    """The deck's checks of a preset's keys whose range it needs (decks/dehuller/in.slice
+    includes it after the preset; decks/in.tadd has its lines in each cup's block)."""
     lines = _head("The checks of a grain preset's keys that the deck needs in range, after the "
                   "preset is read (the same ranges tadd_post.deck.preset holds a preset to).")
     for k in model.grain_keys.values():

@@ -1,6 +1,6 @@
-"""What the deck writes of a run: run_info.txt (decks/lib/run_info.in, run_info_cup.in),
-the columns of its tables, the manifest of the run folder, and what -var overwrite 1 refuses
-and deletes (decks/lib/out_refuse.in, out_clean.in)."""
+"""What the deck writes of a run: the columns of its tables, the manifest of the run folder, and
+what -var overwrite 1 refuses and deletes, as lines the flat deck takes (decks/in.tadd:
+tadd_post.model.flat)."""
 
 from __future__ import annotations
 
@@ -12,44 +12,6 @@ from .text import ModelError, _head
 
 # --------------------------------------------------------------------------------------------
 # run_info.txt
-# --------------------------------------------------------------------------------------------
-
-def run_info_in(model: Model) -> str:
-    info = [o for o in model.options.values() if o.run_info]
-    keys = [o.info_key for o in info]
-    values = [o.info_value for o in info]
-    w = [max(len(k), len(v)) + 1 for k, v in zip(keys, values)]
-    lines = _head("run_info.txt: the options of this run, one 'key value' line each "
-                  "(tadd_post reads it). The dehulling clock's start step is added when it "
-                  "starts (decks/lib/clock.in).")
-    lines += ['print "# TADD run: options of decks/in.tadd" file ${out}/run_info.txt',
-              "variable cup_step string run_info_cup",
-              "include ${deck_dir}/lib/each_cup.in",
-              "# key and value side by side, one pair per column",
-              "variable info_key   index " + " ".join(k.ljust(n) for k, n in zip(keys, w)).rstrip(),
-              "variable info_value index " + " ".join(v.ljust(n) for v, n in zip(values, w)).rstrip(),
-              "label run_info_line",
-              '  print "${info_key} ${info_value}" append ${out}/run_info.txt',
-              "  next info_key info_value",
-              "jump SELF run_info_line"]
-    return "\n".join(lines) + "\n"
-
-
-def run_info_cup_in(model: Model) -> str:
-    lines = _head("run_info.txt: what cup ${k} holds, how many grains and their hull fraction "
-                  "(decks/lib/run_info.in).")
-    for d in model.outputs["run_info.txt"].per_cup_keys:
-        key = d["key"].replace("{k}", "${k}")
-        if "equal" in d:
-            lines += [f"variable info_this equal {d['equal']}",
-                      f'print "{key} ${{info_this}}" append ${{out}}/run_info.txt']
-        else:
-            lines.append(f'print "{key} {d["value"]}" append ${{out}}/run_info.txt')
-    return "\n".join(lines) + "\n"
-
-
-# --------------------------------------------------------------------------------------------
-# outputs: columns, manifest, cleanup
 # --------------------------------------------------------------------------------------------
 
 def _tables(model: Model) -> List[Output]:
@@ -72,10 +34,6 @@ def _split(o: Output):
     return cols[:a], cols[a:b], cols[b:]
 
 
-def _words(cols) -> str:
-    return " ".join(c.name.replace("{k}", "${k}").replace("{grain}", "${grain}") for c in cols)
-
-
 def _grain_tables(model: Model):
     """The tables with a column per grain, and those columns."""
     return [(o, [c for c in o.columns if c.per_grain]) for o in _tables(model)
@@ -92,54 +50,6 @@ def _first_of_grain(what: str) -> List[str]:
 def _each_grain(step: str) -> List[str]:
     return [f"variable cup_step string {step}",
             "include ${deck_dir}/lib/each_cup.in"]
-
-
-def _columns_line(o: Output, cols, append: bool) -> str:
-    """``variable columns_FILE string "..."``: these columns, after the ones it holds if
-    ``append``."""
-    held = f"${{{o.variable}}} " if append else ""
-    return f"variable {o.variable} string ${{q}}{held}{_words(cols)}${{q}}"
-
-
-def output_columns_in(model: Model) -> str:
-    lines = _head("The columns of the deck's tables (fix ave/time ... ${columns_FILE} file ...), "
-                  "each cup's in turn. A quoted string is not expanded by LIGGGHTS: ${q} puts "
-                  "the quotes in after expansion.")
-    lines.append("variable q string '\"'")
-    tables = [(o, _split(o)) for o in _tables(model) if not o.per_cup]
-    lines += [_columns_line(o, before, False) for o, (before, _, _) in tables]
-    lines += ["variable cup_step string output_columns_cup", "include ${deck_dir}/lib/each_cup.in"]
-    lines += [_columns_line(o, after, True) for o, (_, _, after) in tables if after]
-    grains = _grain_tables(model)
-    if grains:
-        lines += [f"variable {o.variable}_of_grains string ${{q}}${{q}}" for o, _ in grains]
-        lines += _each_grain("output_columns_grain")
-    return "\n".join(lines) + "\n"
-
-
-def output_columns_grain_in(model: Model) -> str:
-    lines = _first_of_grain("the grain's columns of the tables of all cups "
-                            "(decks/lib/output_columns.in; ${variable}_of_grains holds them alone)")
-    for o, cols in _grain_tables(model):
-        lines.append(_columns_line(o, cols, True))
-        lines.append(f"variable {o.variable}_of_grains string "
-                     f"${{q}}${{{o.variable}_of_grains}} {_words(cols)}${{q}}")
-    lines.append("label first_of_grain_done")
-    return "\n".join(lines) + "\n"
-
-
-def output_columns_cup_in(model: Model) -> str:
-    lines = _head("Cup ${k}'s columns of the tables of all cups (decks/lib/output_columns.in).")
-    tables = [(o, _split(o)) for o in _tables(model) if not o.per_cup]
-    lines += [_columns_line(o, block, True) for o, (_, block, _) in tables if block]
-    return "\n".join(lines) + "\n"
-
-
-def cup_columns_in(model: Model) -> str:
-    lines = _head("The columns of cup ${k}'s own tables (decks/lib/cup_outputs.in).")
-    lines += [_columns_line(o, [c for c in o.columns if c.name != "TimeStep"], False)
-              for o in _tables(model) if o.per_cup]
-    return "\n".join(lines) + "\n"
 
 
 def _manifest_rows(o: Output, cup: bool) -> List[str]:

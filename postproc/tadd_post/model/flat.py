@@ -57,8 +57,7 @@ def _options(model: Model, n: int) -> List[str]:
                    "docs/options.md has them all, `tadd-post run --list` lists them.")
     cups = [o for o in opts if o.name.startswith("cup") and o.name[3:].isdigit()]
     grains = _cups_default(model, n)
-    lines += _comment(f"cup1 .. cup{n}: {cups[0].meaning} (sorghum, millet, empty, or a "
-                        "preset of your own in decks/grains/NAME.in)")
+    lines += _comment(f"cup1 .. cup{n}: {cups[0].meaning}")
     lines += [_variable(f"cup{k}", grains[k - 1]) for k in range(1, n + 1)]
     if n < model.max_cups:
         extra = range(n + 1, model.max_cups + 1)

@@ -105,7 +105,7 @@ def check_values(deck_path: Path, out: Path, variables: Mapping[str, str], overw
                                           replace_hint))
 
 
-#: the deck's words for the output folder (decks/lib/out_refuse.in), for a direct deck run
+#: the deck's words for the output folder (decks/in.tadd), for a direct deck run
 _DECK_OUT_REFUSED = re.compile(r"^-var out (\S+) holds a previous run \(([^)]*)\): give another "
                                r"-var out, or -var overwrite 1 to replace it$")
 #: what tadd-post run offers instead of -var overwrite 1

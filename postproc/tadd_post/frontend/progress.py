@@ -129,7 +129,7 @@ class Progress:
         return 0.0
 
     def wait_steps(self) -> float:
-        """Steps of stage 3 spent on the still disk before the ramp (decks/lib/spin_up.in: the
+        """Steps of stage 3 spent on the still disk before the ramp (decks/in.tadd: the
         pad that makes the clock start on a multiple of output_every); 0 where the plan lacks
         output_every or the stage's first step is not known."""
         out = self.plan.get("output_every")

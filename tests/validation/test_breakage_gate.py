@@ -119,6 +119,39 @@ def test_holm_by_hand():
     assert shepherd.holm([0.02]) == pytest.approx([0.02])
 
 
+def test_welch_seeds_by_hand():
+    # a = 30, 32, 34, 36 (mean 33, var 20/3), b = 20, 21, 22, 25 (mean 22, var 14/3):
+    # t = 11 / sqrt(20/12 + 14/12) = 11 / sqrt(17/6); Welch's dof
+    # (17/6)^2 / ((20/12)^2/3 + (14/12)^2/3)
+    a, b = [30, 32, 34, 36], [20, 21, 22, 25]
+    va, vb = 20 / 3 / 4, 14 / 3 / 4
+    t = 11 / math.sqrt(va + vb)
+    dof = (va + vb) ** 2 / (va ** 2 / 3 + vb ** 2 / 3)
+    from scipy.stats import t as student
+    assert shepherd.welch_seeds(a, b) == pytest.approx(2 * student.sf(t, dof), rel=1e-9)
+    # no spread on either side: equal means are no test, unequal ones are certain
+    assert math.isnan(shepherd.welch_seeds([0, 0, 0], [0, 0, 0, 0]))
+    assert shepherd.welch_seeds([0, 0], [1, 1]) == 0.0
+    # one seed a side is no test
+    assert math.isnan(shepherd.welch_seeds([30], [20, 21]))
+
+
+def test_kept_rows_are_the_runs_not_read_again(tmp_path):
+    import pandas as pd
+    columns = ["strength", "fracture_energy_j_kg", "rpm", "seed", "deck_commit", "grain", "broken"]
+    cells = pd.DataFrame([["24 J/kg", 24, 1000.0, 3, "abc1234", "millet", 9]], columns=columns)
+    earlier = pd.DataFrame([["24 J/kg", 24, 1000.0, 3, "millet", 7],     # read again: dropped
+                            ["24 J/kg", 24, 1000.0, 1, "millet", 8]],    # kept
+                           columns=[c for c in columns if c != "deck_commit"])
+    path = tmp_path / "shepherd.csv"
+    earlier.to_csv(path, index=False)
+    kept = shepherd.kept_rows(path, cells, "dee2a4f")
+    assert kept["seed"].tolist() == [1] and kept["deck_commit"].tolist() == ["dee2a4f"]
+    assert list(kept.columns) == columns
+    with pytest.raises(SystemExit, match="--keep-commit"):
+        shepherd.kept_rows(path, cells, None)
+
+
 def test_converged_thresholds_are_contiguous_from_the_lowest():
     import pandas as pd
     rows = [("sorghum", "disk", 10, f"loadings/kernel/s > {t:g} J", v) for t, v in

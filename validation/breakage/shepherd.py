@@ -30,7 +30,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from scipy.stats import fisher_exact  # noqa: E402
+from scipy.stats import fisher_exact, ttest_ind  # noqa: E402
 
 from tadd_post.runs import Run  # noqa: E402
 
@@ -45,6 +45,12 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--runs-dir", type=Path, default=ROOT / "runs" / "shepherd")
     p.add_argument("--level", type=float, default=2.0, help="%% removed at which to compare (default 2)")
     p.add_argument("--out", type=Path, default=HERE)
+    p.add_argument("--keep", type=Path, default=None, metavar="CSV",
+                   help="an earlier shepherd.csv: its rows of runs (strength, rpm, seed) that "
+                        "--runs-dir does not hold are kept in the tables (not in the plot's "
+                        "bottom panel, which needs the run's series)")
+    p.add_argument("--keep-commit", default=None,
+                   help="the deck commit of --keep's rows where they name none")
     p.add_argument("--unfinished", action="store_true",
                    help="a progress check: read runs still going as far as they are (their "
                         "tables are not this folder's results)")
@@ -75,6 +81,17 @@ def fisher_two_sided(broken_a: int, kernels_a: int, broken_b: int, kernels_b: in
             raise ValueError(f"fisher_two_sided: {b} broken of {n} kernels")
     table = [[broken_a, kernels_a - broken_a], [broken_b, kernels_b - broken_b]]
     return float(fisher_exact(table, alternative="two-sided")[1])
+
+
+def welch_seeds(pct_a: Sequence[float], pct_b: Sequence[float]) -> float:
+    """Two-sided Welch t p of two speeds' per-seed % broken: the test with the seeds' spread in
+    it (each seed's bed one draw). NaN with fewer than two seeds a side or no spread at all."""
+    a, b = np.asarray(pct_a, dtype=float), np.asarray(pct_b, dtype=float)
+    if len(a) < 2 or len(b) < 2:
+        return float("nan")
+    if a.var(ddof=1) + b.var(ddof=1) == 0.0:
+        return float("nan") if a.mean() == b.mean() else 0.0
+    return float(ttest_ind(a, b, equal_var=False).pvalue)
 
 
 def holm(p_values: Sequence[float]) -> np.ndarray:
@@ -144,10 +161,35 @@ def at_level(run: Run, level: float) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def run_commit(run: Run) -> str:
+    """The short commit of the deck a run ran (provenance.txt), '-dirty' if uncommitted changes."""
+    prov = run.provenance
+    if prov is None or not re.fullmatch(r"[0-9a-f]{7,40}", prov.commit):
+        return "unknown"
+    return prov.commit[:7] + ("-dirty" if prov.dirty == "yes" else "")
+
+
+def kept_rows(path: Path, cells: pd.DataFrame, commit: Optional[str]) -> pd.DataFrame:
+    """The rows of an earlier shepherd.csv whose run (strength, rpm, seed) is not in `cells`."""
+    earlier = pd.read_csv(path)
+    missing = [c for c in cells.columns if c not in earlier.columns and c != "deck_commit"]
+    if missing:
+        raise SystemExit(f"shepherd: --keep {path}: no column {missing[0]!r}")
+    if "deck_commit" not in earlier.columns:
+        if not commit:
+            raise SystemExit(f"shepherd: --keep {path} names no deck_commit: give --keep-commit")
+        earlier["deck_commit"] = commit
+    key = ["fracture_energy_j_kg", "rpm", "seed"]
+    have = set(map(tuple, cells[key].to_numpy().tolist()))
+    keep = earlier[[tuple(k) not in have for k in earlier[key].to_numpy().tolist()]]
+    return keep[cells.columns]
+
+
 def cell_table(runs: List[tuple], level: float) -> pd.DataFrame:
     frames = []
     for label, energy, rpm, seed, run in runs:
         t = at_level(run, level)
+        t.insert(0, "deck_commit", run_commit(run))
         t.insert(0, "seed", seed)
         t.insert(0, "rpm", rpm)
         t.insert(0, "fracture_energy_j_kg", energy)
@@ -176,9 +218,23 @@ def fisher_table(cells: pd.DataFrame) -> pd.DataFrame:
             f["broken_pct_a"] = 100.0 * f["broken_a"] / f["kernels_a"]
             f["broken_pct_b"] = 100.0 * f["broken_b"] / f["kernels_b"]
             f["p_fisher"] = fisher_two_sided(f["broken_a"], f["kernels_a"], f["broken_b"], f["kernels_b"])
+            seeds_a = reached[(reached["strength"] == strength) & (reached["grain"] == grain)
+                              & (reached["rpm"] == a)]["broken_pct"]
+            seeds_b = reached[(reached["strength"] == strength) & (reached["grain"] == grain)
+                              & (reached["rpm"] == b)]["broken_pct"]
+            f["seed_sd_a"] = float(seeds_a.std(ddof=1)) if len(seeds_a) > 1 else float("nan")
+            f["seed_sd_b"] = float(seeds_b.std(ddof=1)) if len(seeds_b) > 1 else float("nan")
+            f["p_welch"] = welch_seeds(seeds_a, seeds_b)
         if family:
             for f, adj in zip(family, holm([f["p_fisher"] for f in family])):
                 f["p_holm"] = float(adj)
+            welch = [f["p_welch"] for f in family]
+            if all(np.isfinite(welch)):
+                for f, adj in zip(family, holm(welch)):
+                    f["p_welch_holm"] = float(adj)
+            else:
+                for f in family:
+                    f["p_welch_holm"] = float("nan")
             rows.extend(family)
     return pd.DataFrame(rows)
 
@@ -227,24 +283,29 @@ def plot(cells: pd.DataFrame, runs: List[tuple], level: float, path: Path) -> No
     plt.close(fig)
 
 
+def _p(value: float) -> str:
+    return f"{value:.2g}" if np.isfinite(value) else "n/a"
+
+
 def markdown(cells: pd.DataFrame, fisher: pd.DataFrame, level: float) -> str:
     """The two tables of README.md: per strength, grain and speed the seeds pooled; per pair of
     speeds Fisher's and Holm's p."""
     reached = cells[cells["broken"] >= 0]
-    lines = [f"| median fracture energy | grain | rpm | seeds | time to {level:g} % (s) | broken / kernels | % broken (Wilson 95 %) |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [f"| median fracture energy | grain | rpm | seeds | time to {level:g} % (s) | broken / kernels | % broken (Wilson 95 %) | seeds' sd (points) |",
+             "|---|---|---|---|---|---|---|---|"]
     for (strength, grain, rpm), g in reached.groupby(["strength", "grain", "rpm"]):
         b, n = int(g["broken"].sum()), int(g["kernels"].sum())
         low, high = wilson(np.array([b]), np.array([n]))
         times = "/".join(f"{t:.1f}" for t in g["t_cross_s"])
+        sd = f"{g['broken_pct'].std(ddof=1):.1f}" if len(g) > 1 else "-"
         lines.append(f"| {strength} | {grain} | {rpm:g} | {len(g)} | {times} | {b} / {n} | "
-                     f"{100 * b / n:.1f} ({100 * low[0]:.1f}-{100 * high[0]:.1f}) |")
-    lines += ["", "| median fracture energy | grain | speeds (rpm) | % broken | Fisher p | Holm p |",
-              "|---|---|---|---|---|---|"]
+                     f"{100 * b / n:.1f} ({100 * low[0]:.1f}-{100 * high[0]:.1f}) | {sd} |")
+    lines += ["", "| median fracture energy | grain | speeds (rpm) | % broken | Fisher p | Holm p "
+              "| Welch p, seeds | Holm p, seeds |", "|---|---|---|---|---|---|---|---|"]
     for _, f in fisher.iterrows():
         lines.append(f"| {f['strength']} | {f['grain']} | {f['rpm_a']:g} / {f['rpm_b']:g} | "
                      f"{f['broken_pct_a']:.1f} / {f['broken_pct_b']:.1f} | {f['p_fisher']:.2g} | "
-                     f"{f['p_holm']:.2g} |")
+                     f"{f['p_holm']:.2g} | {_p(f['p_welch'])} | {_p(f['p_welch_holm'])} |")
     return "\n".join(lines) + "\n"
 
 
@@ -254,6 +315,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         raise SystemExit(f"shepherd: --level must be > 0 %, got {args.level:g}")
     runs = finished_runs(args.runs_dir, args.unfinished)
     cells = cell_table(runs, args.level)
+    if args.keep is not None:
+        kept = kept_rows(args.keep, cells, args.keep_commit)
+        print(f"shepherd: {len(kept)} rows kept from {args.keep}", flush=True)
+        cells = pd.concat([cells, kept], ignore_index=True).sort_values(
+            ["fracture_energy_j_kg", "rpm", "seed", "grain"], ignore_index=True)
     fisher = fisher_table(cells)
     args.out.mkdir(parents=True, exist_ok=True)
     cells.to_csv(args.out / "shepherd.csv", index=False, float_format="%.6g")

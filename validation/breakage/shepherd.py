@@ -163,7 +163,7 @@ def at_level(run: Run, level: float) -> pd.DataFrame:
 
 def run_commit(run: Run) -> str:
     """The short commit of the deck a run ran (provenance.txt), '-dirty' if uncommitted changes."""
-    prov = run.provenance
+    prov = run.provenance()
     if prov is None or not re.fullmatch(r"[0-9a-f]{7,40}", prov.commit):
         return "unknown"
     return prov.commit[:7] + ("-dirty" if prov.dirty == "yes" else "")

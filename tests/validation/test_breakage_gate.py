@@ -119,21 +119,20 @@ def test_holm_by_hand():
     assert shepherd.holm([0.02]) == pytest.approx([0.02])
 
 
-def test_welch_seeds_by_hand():
-    # a = 30, 32, 34, 36 (mean 33, var 20/3), b = 20, 21, 22, 25 (mean 22, var 14/3):
-    # t = 11 / sqrt(20/12 + 14/12) = 11 / sqrt(17/6); Welch's dof
-    # (17/6)^2 / ((20/12)^2/3 + (14/12)^2/3)
-    a, b = [30, 32, 34, 36], [20, 21, 22, 25]
-    va, vb = 20 / 3 / 4, 14 / 3 / 4
-    t = 11 / math.sqrt(va + vb)
-    dof = (va + vb) ** 2 / (va ** 2 / 3 + vb ** 2 / 3)
-    from scipy.stats import t as student
-    assert shepherd.welch_seeds(a, b) == pytest.approx(2 * student.sf(t, dof), rel=1e-9)
-    # no spread on either side: equal means are no test, unequal ones are certain
-    assert math.isnan(shepherd.welch_seeds([0, 0, 0], [0, 0, 0, 0]))
-    assert shepherd.welch_seeds([0, 0], [1, 1]) == 0.0
-    # one seed a side is no test
-    assert math.isnan(shepherd.welch_seeds([30], [20, 21]))
+def test_dispersion_and_the_dispersed_test_by_hand():
+    # one cell of two seeds: 10 and 30 broken of 100 each, share 0.2:
+    # X^2 = (10 - 20)^2 / 16 + (30 - 20)^2 / 16 = 12.5 on 1 dof; a second cell of 20, 20 of 100
+    # adds 0 on 1 dof: phi = 12.5 / 2
+    assert shepherd.dispersion([[10, 30], [20, 20]], [[100, 100], [100, 100]]) == pytest.approx(6.25)
+    # cells of one seed, or a share of 0, carry no dof
+    assert math.isnan(shepherd.dispersion([[5], [0, 0]], [[100], [100, 100]]))
+    # phi 6.25: 40 of 200 against 80 of 200 is tested as 6 of 32 against 13 of 32 (rounded)
+    assert shepherd.fisher_dispersed(40, 200, 80, 200, 6.25) == pytest.approx(
+        _fisher_by_hand(6, 32, 13, 32), rel=1e-9)
+    # phi at most 1, or unknown: the counts as they are
+    for phi in (0.7, float("nan")):
+        assert shepherd.fisher_dispersed(40, 200, 80, 200, phi) == pytest.approx(
+            shepherd.fisher_two_sided(40, 200, 80, 200), rel=1e-12)
 
 
 def test_kept_rows_are_the_runs_not_read_again(tmp_path):

@@ -7,7 +7,10 @@ the deck's pooled % removed of the grain's cups, by mass) crosses --level %, int
 linearly between outputs, and the broken kernels of the grain's cups at that time
 (breakage.txt, interpolated the same way); then, per strength and grain, the seeds pooled, a
 two-sided Fisher exact test of broken against whole kernels for each pair of speeds, Holm-
-corrected over the pairs. Writes shepherd.csv, shepherd_fisher.csv, shepherd.md (the tables of README.md) and
+corrected over the pairs; and the same test with the seeds' spread in it: the counts divided by
+Williams' dispersion of the seeds about the binomial (the kernels of one bed are not independent
+draws; phi > 1 says by how much). Rows of an earlier table can be kept for runs not read again
+(--keep). Writes shepherd.csv, shepherd_fisher.csv, shepherd.md (the tables of README.md) and
 shepherd.png here.
 Every figure is relative to the assumed strengths (data/grains/kernel_damage.csv: no breakage
 measurement of sorghum or millet kernels).
@@ -30,7 +33,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from scipy.stats import fisher_exact, ttest_ind  # noqa: E402
+from scipy.stats import fisher_exact  # noqa: E402
 
 from tadd_post.runs import Run  # noqa: E402
 
@@ -83,15 +86,36 @@ def fisher_two_sided(broken_a: int, kernels_a: int, broken_b: int, kernels_b: in
     return float(fisher_exact(table, alternative="two-sided")[1])
 
 
-def welch_seeds(pct_a: Sequence[float], pct_b: Sequence[float]) -> float:
-    """Two-sided Welch t p of two speeds' per-seed % broken: the test with the seeds' spread in
-    it (each seed's bed one draw). NaN with fewer than two seeds a side or no spread at all."""
-    a, b = np.asarray(pct_a, dtype=float), np.asarray(pct_b, dtype=float)
-    if len(a) < 2 or len(b) < 2:
-        return float("nan")
-    if a.var(ddof=1) + b.var(ddof=1) == 0.0:
-        return float("nan") if a.mean() == b.mean() else 0.0
-    return float(ttest_ind(a, b, equal_var=False).pvalue)
+def dispersion(broken: Sequence[Sequence[int]], kernels: Sequence[Sequence[int]]) -> float:
+    """Williams' dispersion of seeds about the binomial, pooled over cells: per cell (its seeds'
+    broken counts and kernels) Pearson's X^2 = sum (b_i - n_i p)^2 / (n_i p (1 - p)) with p the
+    cell's pooled share, on (seeds - 1) degrees of freedom; phi = sum X^2 / sum dof. phi near 1:
+    the seeds differ as independent kernels would; phi > 1: the kernels of one bed move together.
+    NaN when no cell has two seeds and a share strictly between 0 and 1."""
+    chi2, dof = 0.0, 0
+    for b, n in zip(broken, kernels):
+        b, n = np.asarray(b, dtype=float), np.asarray(n, dtype=float)
+        if len(b) < 2 or n.sum() <= 0:
+            continue
+        share = b.sum() / n.sum()
+        if not 0.0 < share < 1.0:
+            continue
+        chi2 += float(((b - n * share) ** 2 / (n * share * (1.0 - share))).sum())
+        dof += len(b) - 1
+    return chi2 / dof if dof else float("nan")
+
+
+def fisher_dispersed(broken_a: int, kernels_a: int, broken_b: int, kernels_b: int,
+                     phi: float) -> float:
+    """Fisher's two-sided p on the counts divided by the dispersion phi (the design effect: a
+    bed of n kernels holds n / phi independent ones), rounded; phi at most 1 or unknown leaves
+    the counts as they are."""
+    if np.isfinite(phi) and phi > 1.0:
+        scale = 1.0 / phi
+        na, nb = max(1, round(kernels_a * scale)), max(1, round(kernels_b * scale))
+        return fisher_two_sided(min(na, round(broken_a * scale)), na,
+                                min(nb, round(broken_b * scale)), nb)
+    return fisher_two_sided(broken_a, kernels_a, broken_b, kernels_b)
 
 
 def holm(p_values: Sequence[float]) -> np.ndarray:
@@ -218,23 +242,19 @@ def fisher_table(cells: pd.DataFrame) -> pd.DataFrame:
             f["broken_pct_a"] = 100.0 * f["broken_a"] / f["kernels_a"]
             f["broken_pct_b"] = 100.0 * f["broken_b"] / f["kernels_b"]
             f["p_fisher"] = fisher_two_sided(f["broken_a"], f["kernels_a"], f["broken_b"], f["kernels_b"])
-            seeds_a = reached[(reached["strength"] == strength) & (reached["grain"] == grain)
-                              & (reached["rpm"] == a)]["broken_pct"]
-            seeds_b = reached[(reached["strength"] == strength) & (reached["grain"] == grain)
-                              & (reached["rpm"] == b)]["broken_pct"]
-            f["seed_sd_a"] = float(seeds_a.std(ddof=1)) if len(seeds_a) > 1 else float("nan")
-            f["seed_sd_b"] = float(seeds_b.std(ddof=1)) if len(seeds_b) > 1 else float("nan")
-            f["p_welch"] = welch_seeds(seeds_a, seeds_b)
         if family:
             for f, adj in zip(family, holm([f["p_fisher"] for f in family])):
                 f["p_holm"] = float(adj)
-            welch = [f["p_welch"] for f in family]
-            if all(np.isfinite(welch)):
-                for f, adj in zip(family, holm(welch)):
-                    f["p_welch_holm"] = float(adj)
-            else:
-                for f in family:
-                    f["p_welch_holm"] = float("nan")
+            cell = reached[(reached["strength"] == strength) & (reached["grain"] == grain)]
+            by_rpm = [c for _, c in cell.groupby("rpm")]
+            phi = dispersion([c["broken"].tolist() for c in by_rpm],
+                             [c["kernels"].tolist() for c in by_rpm])
+            for f in family:
+                f["dispersion"] = phi
+                f["p_dispersed"] = fisher_dispersed(f["broken_a"], f["kernels_a"], f["broken_b"],
+                                                    f["kernels_b"], phi)
+            for f, adj in zip(family, holm([f["p_dispersed"] for f in family])):
+                f["p_holm_dispersed"] = float(adj)
             rows.extend(family)
     return pd.DataFrame(rows)
 
@@ -301,11 +321,11 @@ def markdown(cells: pd.DataFrame, fisher: pd.DataFrame, level: float) -> str:
         lines.append(f"| {strength} | {grain} | {rpm:g} | {len(g)} | {times} | {b} / {n} | "
                      f"{100 * b / n:.1f} ({100 * low[0]:.1f}-{100 * high[0]:.1f}) | {sd} |")
     lines += ["", "| median fracture energy | grain | speeds (rpm) | % broken | Fisher p | Holm p "
-              "| Welch p, seeds | Holm p, seeds |", "|---|---|---|---|---|---|---|---|"]
+              "| seeds' dispersion | Holm p, dispersed |", "|---|---|---|---|---|---|---|---|"]
     for _, f in fisher.iterrows():
         lines.append(f"| {f['strength']} | {f['grain']} | {f['rpm_a']:g} / {f['rpm_b']:g} | "
                      f"{f['broken_pct_a']:.1f} / {f['broken_pct_b']:.1f} | {f['p_fisher']:.2g} | "
-                     f"{f['p_holm']:.2g} | {_p(f['p_welch'])} | {_p(f['p_welch_holm'])} |")
+                     f"{f['p_holm']:.2g} | {_p(f['dispersion'])} | {_p(f['p_holm_dispersed'])} |")
     return "\n".join(lines) + "\n"
 
 

@@ -119,6 +119,38 @@ def test_holm_by_hand():
     assert shepherd.holm([0.02]) == pytest.approx([0.02])
 
 
+def test_dispersion_and_the_dispersed_test_by_hand():
+    # one cell of two seeds: 10 and 30 broken of 100 each, share 0.2:
+    # X^2 = (10 - 20)^2 / 16 + (30 - 20)^2 / 16 = 12.5 on 1 dof; a second cell of 20, 20 of 100
+    # adds 0 on 1 dof: phi = 12.5 / 2
+    assert shepherd.dispersion([[10, 30], [20, 20]], [[100, 100], [100, 100]]) == pytest.approx(6.25)
+    # cells of one seed, or a share of 0, carry no dof
+    assert math.isnan(shepherd.dispersion([[5], [0, 0]], [[100], [100, 100]]))
+    # phi 6.25: 40 of 200 against 80 of 200 is tested as 6 of 32 against 13 of 32 (rounded)
+    assert shepherd.fisher_dispersed(40, 200, 80, 200, 6.25) == pytest.approx(
+        _fisher_by_hand(6, 32, 13, 32), rel=1e-9)
+    # phi at most 1, or unknown: the counts as they are
+    for phi in (0.7, float("nan")):
+        assert shepherd.fisher_dispersed(40, 200, 80, 200, phi) == pytest.approx(
+            shepherd.fisher_two_sided(40, 200, 80, 200), rel=1e-12)
+
+
+def test_kept_rows_are_the_runs_not_read_again(tmp_path):
+    import pandas as pd
+    columns = ["strength", "fracture_energy_j_kg", "rpm", "seed", "deck_commit", "grain", "broken"]
+    cells = pd.DataFrame([["24 J/kg", 24, 1000.0, 3, "abc1234", "millet", 9]], columns=columns)
+    earlier = pd.DataFrame([["24 J/kg", 24, 1000.0, 3, "millet", 7],     # read again: dropped
+                            ["24 J/kg", 24, 1000.0, 1, "millet", 8]],    # kept
+                           columns=[c for c in columns if c != "deck_commit"])
+    path = tmp_path / "shepherd.csv"
+    earlier.to_csv(path, index=False)
+    kept = shepherd.kept_rows(path, cells, "dee2a4f")
+    assert kept["seed"].tolist() == [1] and kept["deck_commit"].tolist() == ["dee2a4f"]
+    assert list(kept.columns) == columns
+    with pytest.raises(SystemExit, match="--keep-commit"):
+        shepherd.kept_rows(path, cells, None)
+
+
 def test_converged_thresholds_are_contiguous_from_the_lowest():
     import pandas as pd
     rows = [("sorghum", "disk", 10, f"loadings/kernel/s > {t:g} J", v) for t, v in

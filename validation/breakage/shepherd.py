@@ -7,7 +7,10 @@ the deck's pooled % removed of the grain's cups, by mass) crosses --level %, int
 linearly between outputs, and the broken kernels of the grain's cups at that time
 (breakage.txt, interpolated the same way); then, per strength and grain, the seeds pooled, a
 two-sided Fisher exact test of broken against whole kernels for each pair of speeds, Holm-
-corrected over the pairs. Writes shepherd.csv, shepherd_fisher.csv, shepherd.md (the tables of README.md) and
+corrected over the pairs; and the same test with the seeds' spread in it: the counts divided by
+Williams' dispersion of the seeds about the binomial (the kernels of one bed are not independent
+draws; phi > 1 says by how much). Rows of an earlier table can be kept for runs not read again
+(--keep). Writes shepherd.csv, shepherd_fisher.csv, shepherd.md (the tables of README.md) and
 shepherd.png here.
 Every figure is relative to the assumed strengths (data/grains/kernel_damage.csv: no breakage
 measurement of sorghum or millet kernels).
@@ -45,6 +48,12 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--runs-dir", type=Path, default=ROOT / "runs" / "shepherd")
     p.add_argument("--level", type=float, default=2.0, help="%% removed at which to compare (default 2)")
     p.add_argument("--out", type=Path, default=HERE)
+    p.add_argument("--keep", type=Path, default=None, metavar="CSV",
+                   help="an earlier shepherd.csv: its rows of runs (strength, rpm, seed) that "
+                        "--runs-dir does not hold are kept in the tables (not in the plot's "
+                        "bottom panel, which needs the run's series)")
+    p.add_argument("--keep-commit", default=None,
+                   help="the deck commit of --keep's rows where they name none")
     p.add_argument("--unfinished", action="store_true",
                    help="a progress check: read runs still going as far as they are (their "
                         "tables are not this folder's results)")
@@ -75,6 +84,38 @@ def fisher_two_sided(broken_a: int, kernels_a: int, broken_b: int, kernels_b: in
             raise ValueError(f"fisher_two_sided: {b} broken of {n} kernels")
     table = [[broken_a, kernels_a - broken_a], [broken_b, kernels_b - broken_b]]
     return float(fisher_exact(table, alternative="two-sided")[1])
+
+
+def dispersion(broken: Sequence[Sequence[int]], kernels: Sequence[Sequence[int]]) -> float:
+    """Williams' dispersion of seeds about the binomial, pooled over cells: per cell (its seeds'
+    broken counts and kernels) Pearson's X^2 = sum (b_i - n_i p)^2 / (n_i p (1 - p)) with p the
+    cell's pooled share, on (seeds - 1) degrees of freedom; phi = sum X^2 / sum dof. phi near 1:
+    the seeds differ as independent kernels would; phi > 1: the kernels of one bed move together.
+    NaN when no cell has two seeds and a share strictly between 0 and 1."""
+    chi2, dof = 0.0, 0
+    for b, n in zip(broken, kernels):
+        b, n = np.asarray(b, dtype=float), np.asarray(n, dtype=float)
+        if len(b) < 2 or n.sum() <= 0:
+            continue
+        share = b.sum() / n.sum()
+        if not 0.0 < share < 1.0:
+            continue
+        chi2 += float(((b - n * share) ** 2 / (n * share * (1.0 - share))).sum())
+        dof += len(b) - 1
+    return chi2 / dof if dof else float("nan")
+
+
+def fisher_dispersed(broken_a: int, kernels_a: int, broken_b: int, kernels_b: int,
+                     phi: float) -> float:
+    """Fisher's two-sided p on the counts divided by the dispersion phi (the design effect: a
+    bed of n kernels holds n / phi independent ones), rounded; phi at most 1 or unknown leaves
+    the counts as they are."""
+    if np.isfinite(phi) and phi > 1.0:
+        scale = 1.0 / phi
+        na, nb = max(1, round(kernels_a * scale)), max(1, round(kernels_b * scale))
+        return fisher_two_sided(min(na, round(broken_a * scale)), na,
+                                min(nb, round(broken_b * scale)), nb)
+    return fisher_two_sided(broken_a, kernels_a, broken_b, kernels_b)
 
 
 def holm(p_values: Sequence[float]) -> np.ndarray:
@@ -144,10 +185,35 @@ def at_level(run: Run, level: float) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def run_commit(run: Run) -> str:
+    """The short commit of the deck a run ran (provenance.txt), '-dirty' if uncommitted changes."""
+    prov = run.provenance()
+    if prov is None or not re.fullmatch(r"[0-9a-f]{7,40}", prov.commit):
+        return "unknown"
+    return prov.commit[:7] + ("-dirty" if prov.dirty == "yes" else "")
+
+
+def kept_rows(path: Path, cells: pd.DataFrame, commit: Optional[str]) -> pd.DataFrame:
+    """The rows of an earlier shepherd.csv whose run (strength, rpm, seed) is not in `cells`."""
+    earlier = pd.read_csv(path)
+    missing = [c for c in cells.columns if c not in earlier.columns and c != "deck_commit"]
+    if missing:
+        raise SystemExit(f"shepherd: --keep {path}: no column {missing[0]!r}")
+    if "deck_commit" not in earlier.columns:
+        if not commit:
+            raise SystemExit(f"shepherd: --keep {path} names no deck_commit: give --keep-commit")
+        earlier["deck_commit"] = commit
+    key = ["fracture_energy_j_kg", "rpm", "seed"]
+    have = set(map(tuple, cells[key].to_numpy().tolist()))
+    keep = earlier[[tuple(k) not in have for k in earlier[key].to_numpy().tolist()]]
+    return keep[cells.columns]
+
+
 def cell_table(runs: List[tuple], level: float) -> pd.DataFrame:
     frames = []
     for label, energy, rpm, seed, run in runs:
         t = at_level(run, level)
+        t.insert(0, "deck_commit", run_commit(run))
         t.insert(0, "seed", seed)
         t.insert(0, "rpm", rpm)
         t.insert(0, "fracture_energy_j_kg", energy)
@@ -179,6 +245,16 @@ def fisher_table(cells: pd.DataFrame) -> pd.DataFrame:
         if family:
             for f, adj in zip(family, holm([f["p_fisher"] for f in family])):
                 f["p_holm"] = float(adj)
+            cell = reached[(reached["strength"] == strength) & (reached["grain"] == grain)]
+            by_rpm = [c for _, c in cell.groupby("rpm")]
+            phi = dispersion([c["broken"].tolist() for c in by_rpm],
+                             [c["kernels"].tolist() for c in by_rpm])
+            for f in family:
+                f["dispersion"] = phi
+                f["p_dispersed"] = fisher_dispersed(f["broken_a"], f["kernels_a"], f["broken_b"],
+                                                    f["kernels_b"], phi)
+            for f, adj in zip(family, holm([f["p_dispersed"] for f in family])):
+                f["p_holm_dispersed"] = float(adj)
             rows.extend(family)
     return pd.DataFrame(rows)
 
@@ -227,24 +303,29 @@ def plot(cells: pd.DataFrame, runs: List[tuple], level: float, path: Path) -> No
     plt.close(fig)
 
 
+def _p(value: float) -> str:
+    return f"{value:.2g}" if np.isfinite(value) else "n/a"
+
+
 def markdown(cells: pd.DataFrame, fisher: pd.DataFrame, level: float) -> str:
     """The two tables of README.md: per strength, grain and speed the seeds pooled; per pair of
     speeds Fisher's and Holm's p."""
     reached = cells[cells["broken"] >= 0]
-    lines = [f"| median fracture energy | grain | rpm | seeds | time to {level:g} % (s) | broken / kernels | % broken (Wilson 95 %) |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [f"| median fracture energy | grain | rpm | seeds | time to {level:g} % (s) | broken / kernels | % broken (Wilson 95 %) | seeds' sd (points) |",
+             "|---|---|---|---|---|---|---|---|"]
     for (strength, grain, rpm), g in reached.groupby(["strength", "grain", "rpm"]):
         b, n = int(g["broken"].sum()), int(g["kernels"].sum())
         low, high = wilson(np.array([b]), np.array([n]))
         times = "/".join(f"{t:.1f}" for t in g["t_cross_s"])
+        sd = f"{g['broken_pct'].std(ddof=1):.1f}" if len(g) > 1 else "-"
         lines.append(f"| {strength} | {grain} | {rpm:g} | {len(g)} | {times} | {b} / {n} | "
-                     f"{100 * b / n:.1f} ({100 * low[0]:.1f}-{100 * high[0]:.1f}) |")
-    lines += ["", "| median fracture energy | grain | speeds (rpm) | % broken | Fisher p | Holm p |",
-              "|---|---|---|---|---|---|"]
+                     f"{100 * b / n:.1f} ({100 * low[0]:.1f}-{100 * high[0]:.1f}) | {sd} |")
+    lines += ["", "| median fracture energy | grain | speeds (rpm) | % broken | Fisher p | Holm p "
+              "| seeds' dispersion | Holm p, dispersed |", "|---|---|---|---|---|---|---|---|"]
     for _, f in fisher.iterrows():
         lines.append(f"| {f['strength']} | {f['grain']} | {f['rpm_a']:g} / {f['rpm_b']:g} | "
                      f"{f['broken_pct_a']:.1f} / {f['broken_pct_b']:.1f} | {f['p_fisher']:.2g} | "
-                     f"{f['p_holm']:.2g} |")
+                     f"{f['p_holm']:.2g} | {_p(f['dispersion'])} | {_p(f['p_holm_dispersed'])} |")
     return "\n".join(lines) + "\n"
 
 
@@ -254,6 +335,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         raise SystemExit(f"shepherd: --level must be > 0 %, got {args.level:g}")
     runs = finished_runs(args.runs_dir, args.unfinished)
     cells = cell_table(runs, args.level)
+    if args.keep is not None:
+        kept = kept_rows(args.keep, cells, args.keep_commit)
+        print(f"shepherd: {len(kept)} rows kept from {args.keep}", flush=True)
+        cells = pd.concat([cells, kept], ignore_index=True).sort_values(
+            ["fracture_energy_j_kg", "rpm", "seed", "grain"], ignore_index=True)
     fisher = fisher_table(cells)
     args.out.mkdir(parents=True, exist_ok=True)
     cells.to_csv(args.out / "shepherd.csv", index=False, float_format="%.6g")

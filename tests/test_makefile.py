@@ -259,7 +259,7 @@ def test_dropin_removes_a_unit_no_longer_named_and_objects_of_another_standard(t
     assert _dropin(tmp_path, str(src), path_first=bin_dir).returncode == 1
     sources = tmp_path / "dropin" / "source"
     lsrc = sources / "LIGGGHTS" / "src"
-    # a unit an earlier version of the fix had, and an object built at gnu++98
+    # a unit the source tree no longer has, and an object built at gnu++98
     (lsrc / "old_unit.cpp").write_text("int old_unit;\n")
     with open(sources / "DROPPED", "a") as f:
         f.write("old_unit.cpp\n")

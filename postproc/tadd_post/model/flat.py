@@ -11,8 +11,8 @@ consolidation until the bed rests, the flow tables' sampling window (a divisor o
 interval's steps) and the 24 bits of a kernel's ID when a preset spreads the kernels.
 
 One atom type per cup (the disk 1, cup k k+1, the walls and plate n_cups+2): the
-material lists are written out for the mill, each cup's values from its grain's preset. Every
-grain of a cup has the same values as before, so the numbers are those of one type per grain.
+material lists are written out for the mill, each cup's values from its grain's preset. A
+type's values are its grain's, so the numbers equal those of a deck with one type per grain.
 
 :func:`deck` returns the text; :mod:`tadd_post.model.generate` writes it with the other files.
 """

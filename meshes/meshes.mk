@@ -81,16 +81,17 @@ MESH_NAMES := disk cups plate disk_reference cups_reference
 MESH_STLS  := $(MESH_NAMES:%=$(MESH_OUT)/%.stl)
 
 .PHONY: meshes meshes-flags-check
-meshes: $(MESH_STLS) $(MESH_OUT)/geometry.in $(MESH_OUT)/in.tadd
+meshes: $(MESH_STLS) $(MESH_OUT)/geometry.in $(MESH_OUT)/in.tadd $(MESH_OUT)/manifest.txt
 
 # The flat deck of the mill of these meshes, beside them (postproc/tadd_post/model/flat.py; for
-# the default mill it is decks/in.tadd): build/liggghts-abrasion -in $(MESH_OUT)/in.tadd runs it
+# the default mill it is decks/in.tadd), with the mill's manifest.txt, which the deck copies into
+# each run folder: build/liggghts-abrasion -in $(MESH_OUT)/in.tadd runs it
 # with -var mesh_dir $(MESH_OUT) when that is not build/meshes. The system's python3 (3.11, the
 # standard library's TOML reader) reads the model; rewritten only when its text changes.
-MESH_MODEL := $(wildcard postproc/tadd_post/model/*.py postproc/tadd_post/model/experiment.toml postproc/tadd_post/seeds.py)
-$(MESH_OUT)/in.tadd: $(MESH_OUT)/geometry.in $(MESH_MODEL)
+MESH_MODEL := $(wildcard postproc/tadd_post/model/*.py postproc/tadd_post/model/*/*.py postproc/tadd_post/model/experiment.toml postproc/tadd_post/seeds.py)
+$(MESH_OUT)/in.tadd $(MESH_OUT)/manifest.txt &: $(MESH_OUT)/geometry.in $(MESH_MODEL)
 	@mkdir -p $(@D)
-	PYTHONPATH=postproc python3 -m tadd_post.model --mill-deck $(N_CUPS) --output $@
+	PYTHONPATH=postproc python3 -m tadd_post.model --mill-deck $(N_CUPS) --output $(MESH_OUT)/in.tadd
 
 # The geometry the meshes were built with, for the deck (decks/in.tadd includes it from its
 # mesh_dir); rewritten only when a value changes.

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The deck a run ran, into its run folder: OUT/deck/in.tadd is the deck with the run's option
 values as its defaults, and beside it the files it includes (lib/checks.in,
-lib/grain_defaults.in, lib/sample.py, lib/run_deck.py, lib/provenance.sh, calibration.in and the
-grain presets of its cups), so that
+lib/grain_defaults.in, lib/sample.py, lib/run_deck.py, lib/provenance.sh, calibration.in, the
+grain presets of its cups and the mill's manifest.txt from beside the deck), so that
 
     build/liggghts-abrasion -in OUT/deck/in.tadd -var out NEW
 
@@ -67,8 +67,11 @@ def main(argv):
     target.mkdir(parents=True, exist_ok=True)
     text = frozen(deck.read_text(), options, out)
     grains = sorted({v for k, v in options.items() if re.match(r"cup\d+$", k)})
-    for rel in INCLUDED + [f"grains/{g}.in" for g in grains]:
-        src, dst = deck_dir / rel, target / rel
+    included = INCLUDED + [f"grains/{g}.in" for g in grains]
+    copies = [(deck_dir / rel, target / rel) for rel in included]
+    # the mill's manifest.txt lies beside the deck (decks/ or the deck's meshes' folder)
+    copies.append((deck.parent / "manifest.txt", target / "manifest.txt"))
+    for src, dst in copies:
         if src.resolve() == dst.resolve():
             continue
         dst.parent.mkdir(parents=True, exist_ok=True)

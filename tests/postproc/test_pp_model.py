@@ -9,7 +9,7 @@ import pytest
 
 from tadd_post import deck, model, runs
 from tadd_post.errors import FileFormatError
-from tadd_post.model import generate
+from tadd_post.model import flat, generate
 from tadd_post.model.__main__ import main
 
 from pp_paths import REPO as ROOT
@@ -383,3 +383,54 @@ def test_the_deck_is_the_default_mills_flat_deck():
                      f"--cup {k} --wave 1", f"file ${{out}}/disk_cup{k}.txt"):
             assert what in text, (k, what)
     assert f"group cup{m.n_cups + 1} " not in text
+
+
+def test_command_lines_are_counted_as_liggghts_reads_them():
+    """Blank lines and comments are no commands; a command continued with & is one."""
+    text = ("# a comment\n\nvariable a equal 1\n   # an indented comment\n"
+            'if "${a} == 1" then &\n  "print one" &\n  "print two"\n\nrun 1   # a note\n')
+    # variable, the if over its three lines, run
+    assert flat.command_lines(text) == 3
+    # a blank line ends a continuation, as in LIGGGHTS (which reads the next line as a command)
+    assert flat.command_lines(text.replace('one" &\n', 'one" &\n\n')) == 4
+    assert flat.command_lines(text.replace(" &\n", "\n")) == 5
+
+
+#: the most command lines (flat.command_lines) the default deck and the files it includes may
+#: have; the count of 2026-12-22 (python -m pytest tests/postproc/test_pp_model.py -k short -s)
+DECK_COMMAND_LINES = 1083
+
+
+def test_the_default_deck_stays_short():
+    """decks/in.tadd and what it includes before a run (the option checks, the calibration, the
+    meshes' geometry, the presets' defaults and the default cups' presets; the samples' placements
+    are written during the run) keep to their count of command lines."""
+    m = model.default()
+    text = (ROOT / "decks" / "in.tadd").read_text()
+    found = re.findall(r"^\s*include\s+\$\{(deck_dir|mesh_dir)\}/(\S+)", text, re.M)
+    files = {"decks/in.tadd"}
+    files |= {("decks/" if where == "deck_dir" else "meshes/") + rel for where, rel in found
+              if "${" not in rel}
+    files |= {f"decks/grains/{grain}.in" for grain in m.cup_grains}
+    assert len(files) == 7, sorted(files)
+    counts = {rel: flat.command_lines((ROOT / rel).read_text()) for rel in sorted(files)}
+    print("command lines:", counts, "total", sum(counts.values()))
+    assert sum(counts.values()) <= DECK_COMMAND_LINES, counts
+
+
+def test_the_manifest_lies_beside_each_deck(tmp_path):
+    """decks/manifest.txt is the default mill's (the deck copies it into each run folder);
+    --mill-deck writes a mill's beside its deck, a row set per cup."""
+    m = model.default()
+    text = (ROOT / "decks" / "manifest.txt").read_text()
+    assert text == generate.manifest_txt(m, m.n_cups)
+    assert "shell /bin/cp ${deck_dir}/manifest.txt ${out}/manifest.txt" in (
+        ROOT / "decks" / "in.tadd").read_text()
+    assert main(["--mill-deck", "8", "--output", str(tmp_path / "in.tadd")]) == 0
+    eight = (tmp_path / "manifest.txt").read_text()
+    assert "shell /bin/cp ${mesh_dir}/manifest.txt" in (tmp_path / "in.tadd").read_text()
+    per_cup = [ln for ln in text.splitlines() if "cup1" in ln]
+    assert per_cup and len(eight.splitlines()) == len(text.splitlines()) + 2 * len(per_cup)
+    assert "file disk_cup8.txt ave/time" in eight and "disk_cup9" not in eight
+    # the grains' pooled columns are the run's (its cups' grains), not the mill's
+    assert "pct_sorghum" not in text and "{grain}" not in text

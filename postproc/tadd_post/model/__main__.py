@@ -1,7 +1,7 @@
 """python -m tadd_post.model: write the deck's include files and the docs from the model
 (``make model``); ``--check`` only says which would change (and fails if any would);
-``--mill-deck N --output PATH`` writes the flat deck of a mill of N cups (``make meshes
-N_CUPS=N`` writes it beside its meshes)."""
+``--mill-deck N --output PATH`` writes the flat deck of a mill of N cups and, beside it, the
+mill's manifest.txt (``make meshes N_CUPS=N`` writes them beside its meshes)."""
 
 from __future__ import annotations
 
@@ -26,7 +26,8 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--check", action="store_true",
                    help="write nothing; list the files that differ from the model and fail if any")
     p.add_argument("--mill-deck", type=int, metavar="N",
-                   help="write only the flat deck of a mill of N cups, to --output")
+                   help="write only the flat deck of a mill of N cups, to --output, and its "
+                        "manifest.txt beside it")
     p.add_argument("--output", type=Path, help="where --mill-deck writes the deck")
     p.add_argument("--deck-file", default="${mesh_dir}/in.tadd",
                    help="where the deck of --mill-deck lies, as the deck names it (default: "
@@ -36,6 +37,7 @@ def get_parser() -> argparse.ArgumentParser:
 
 def _mill_deck(model, args) -> int:
     from . import flat
+    from .generate import manifest_txt
     if args.output is None:
         print("python -m tadd_post.model: --mill-deck needs --output PATH", file=sys.stderr)
         return 2
@@ -43,10 +45,13 @@ def _mill_deck(model, args) -> int:
         print(f"python -m tadd_post.model: --mill-deck {args.mill_deck}: a mill has 1 to "
               f"{model.max_cups} cups", file=sys.stderr)
         return 2
-    text = flat.deck(model, args.mill_deck, deck_file=args.deck_file)
-    if not args.output.is_file() or args.output.read_text() != text:
-        args.output.parent.mkdir(parents=True, exist_ok=True)
-        args.output.write_text(text)
+    # the deck finds its manifest beside itself (deck_blocks.setup.manifest_file)
+    for path, text in ((args.output, flat.deck(model, args.mill_deck, deck_file=args.deck_file)),
+                       (args.output.with_name("manifest.txt"),
+                        manifest_txt(model, args.mill_deck))):
+        if not path.is_file() or path.read_text() != text:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
     return 0
 
 

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 from . import Model
 # _cup_grain, kernel_values and kernel_draw are imported from here by the deck tests
-from .deck_blocks.setup import _checks, _cup_grain, _grains, _options, _out_folder  # noqa: F401
+from .deck_blocks.setup import (_checks, _cup_grain, _grains, _options,  # noqa: F401
+                                _out_folder, manifest_file)
 from .deck_blocks.mill import (_consolidation, _generation, _mill,  # noqa: F401
                                kernel_draw, kernel_values)
 from .deck_blocks.stages import _dehulling, _end
@@ -61,11 +62,12 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
         "",
         "variable deck_dir  index decks",
         f"variable deck_file index {deck_file}"]
+    manifest = manifest_file(deck_file)
     lines += _options(model, n_cups)
-    lines += _checks(model, n_cups)
+    lines += _checks(model, n_cups, manifest)
     lines += _grains(model, n_cups)
     lines += _out_folder(model)
-    lines += _mill(model, n_cups)
+    lines += _mill(model, n_cups, manifest)
     lines += _generation(model, n_cups)
     lines += _consolidation()
     lines += _dehulling(model, n_cups)
@@ -74,5 +76,14 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
 
 
 def command_lines(text: str) -> int:
-    """The command lines of a deck: non-blank, not comments (a continued line counts each)."""
-    return sum(1 for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#"))
+    """The command lines of a deck as LIGGGHTS reads them: non-blank lines that are not
+    comments, a command continued with ``&`` counted once."""
+    count, continued = 0, False
+    for line in text.splitlines():
+        stripped = line.strip()
+        if not continued and (not stripped or stripped.startswith("#")):
+            continue
+        count += not continued
+        # LIGGGHTS joins a line whose last printable character is & with the next one
+        continued = stripped.endswith("&")
+    return count

@@ -11,7 +11,8 @@ from .common import M, _block, _pair_matrix, _per_type, _walls
 from .setup import _info_prints, _manifest, _run_deck_line
 
 
-def _mill(model: Model, n: int) -> List[str]:
+def _mill(model: Model, n: int, manifest: str = "${deck_dir}/manifest.txt") -> List[str]:
+    """The mill's stage; ``manifest`` is where the deck finds its mill's manifest.txt."""
     cups = range(1, n + 1)
     lines = _block("4. The mill: domain, materials of the atom types, walls, per-grain values")
     lines += [
@@ -119,7 +120,7 @@ def _mill(model: Model, n: int) -> List[str]:
         'print "generation 0" file ${out}/stages.txt']
     lines += _info_prints(model, n)
     lines.append('print "cup_phase_deg ${mesh_cup_phase_deg}" append ${out}/run_info.txt')
-    lines += _manifest(model, n)
+    lines += _manifest(model, n, manifest)
     return lines
 
 

@@ -11,8 +11,7 @@ from ... import seeds
 from ..generate.checks import _require
 from ..generate.grains import preset_checks_in
 from ..generate.options import _doc, _variable, speed_presets
-from ..generate.outputs import (manifest_cup_in, manifest_grain_in, manifest_in, out_clean_in,
-                               out_refuse_in)
+from ..generate.outputs import manifest_grain_rows, out_clean_in, out_refuse_in
 from ..generate.text import _comment
 from .common import _block, _cups_default, _q
 
@@ -68,7 +67,7 @@ def _options(model: Model, n: int) -> List[str]:
     return lines
 
 
-def _checks(model: Model, n: int) -> List[str]:
+def _checks(model: Model, n: int, manifest: str = "${deck_dir}/manifest.txt") -> List[str]:
     lines = _block("1. Checks: a bad option stops the run before anything is written",
                    "(decks/lib/checks.in, generated from the model: '-var NAME must be ..., "
                    "got VALUE')")
@@ -107,7 +106,9 @@ def _checks(model: Model, n: int) -> List[str]:
         "include ${mesh_dir}/geometry.in",
         f'require "${{mesh_n_cups}} == {n}" "this deck is that of a mill of {n} cups; the meshes '
         'in ${mesh_dir} have ${mesh_n_cups}: run the deck that make meshes wrote beside them, '
-        '${mesh_dir}/in.tadd"']
+        '${mesh_dir}/in.tadd"',
+        f'require file {manifest} "no {manifest} (the files and columns of a run folder of '
+        'this mill, from the model): run make model, or make meshes for a deck beside meshes"']
     for o in model.options.values():
         if o.default_from == "meshes":
             m, name = o.mesh, o.name
@@ -257,16 +258,27 @@ def _info_prints(model: Model, n: int) -> List[str]:
     return out
 
 
-def _manifest(model: Model, n: int) -> List[str]:
-    out = [ln for ln in manifest_in(model).splitlines() if ln.startswith("print")]
+def manifest_file(deck_file: str) -> str:
+    """Where a deck finds its mill's manifest.txt (the model's, :func:`manifest_txt`): beside
+    the deck, ``${deck_dir}/manifest.txt`` for decks/in.tadd, ``${mesh_dir}/manifest.txt`` for the
+    deck make meshes writes beside its meshes."""
+    folder = deck_file.rpartition("/")[0]
+    return f"{folder}/manifest.txt" if folder else "manifest.txt"
+
+
+def _manifest(model: Model, n: int, manifest: str) -> List[str]:
+    """The run folder's manifest.txt: the mill's (known before the run) copied, then a row for
+    each grain's pooled columns, written by the grain's first cup (the cups' grains vary)."""
+    out = [*_comment("manifest.txt: the mill's files and columns (the model's, beside this "
+                     "deck), then the columns of each grain in the cups"),
+           f"shell /bin/cp {manifest} ${{out}}/manifest.txt"]
+    rows = manifest_grain_rows(model)
     for k in range(1, n + 1):
-        out += [ln.replace("${k}", str(k)) for ln in manifest_cup_in(model).splitlines()
-                if ln.startswith("print")]
-    grain_rows = [ln for ln in manifest_grain_in(model).splitlines() if ln.startswith("print")]
-    for k in range(1, n + 1):
-        rows = [_q(r.replace("${grain}", f"${{cup{k}}}")) for r in grain_rows]
+        grain = f"${{cup{k}}}"
+        prints = [f"print '{r.replace('{grain}', grain)}' append ${{out}}/manifest.txt screen no"
+                  for r in rows]
         out.append(f'if "${{first_of_grain_cup{k}}} == 1" then '
-                   + " ".join(f'"{r}"' for r in rows))
+                   + " ".join(f'"{p}"' for p in prints))
     return out
 
 

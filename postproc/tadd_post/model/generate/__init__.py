@@ -6,7 +6,7 @@
 The deck itself, ``decks/in.tadd``, is :mod:`tadd_post.model.flat`'s. One module per concern:
 :mod:`.options` (the speed presets and the options' text), :mod:`.checks` (the options'
 checks), :mod:`.cups` (the cup count and the cup-angle rule for make meshes), :mod:`.outputs`
-(the tables' columns, the manifest, the run folder's cleanup), :mod:`.grains` (the grain
+(the tables' columns, the mill's manifest.txt, the run folder's cleanup), :mod:`.grains` (the grain
 presets), :mod:`.docs` (docs/options.md), :mod:`.decks` (the other decks) and :mod:`.loads_h`
 (the C++ header of the loads' layout); :mod:`.text` holds what they share.
 """
@@ -26,7 +26,7 @@ from .docs import options_md
 from .grains import grain_defaults_in, grain_table, grains_readme, preset_checks_in
 from .loads_h import loads_layout_h
 from .options import speed_presets
-from .outputs import manifest_cup_in, manifest_grain_in, manifest_in, out_clean_in, out_refuse_in
+from .outputs import manifest_grain_rows, manifest_txt, out_clean_in, out_refuse_in
 from .text import HEADER, TABLE_BEGIN, TABLE_END, WIDTH, ModelError
 
 #: what ``tadd_post.model.generate`` offers: the writers of each file, and files/write/stale
@@ -34,7 +34,7 @@ __all__ = ["HEADER", "TABLE_BEGIN", "TABLE_END", "WIDTH", "ModelError",
            "checks_in", "cup_angle_geo", "cup_angle_mk", "deck_checks_in", "deck_columns_in",
            "deck_files", "deck_options_in", "deck_out_clean_in", "deck_run_info_in",
            "grain_defaults_in", "grain_table", "grains_readme", "limits_mk",
-           "loads_layout_h", "manifest_cup_in", "manifest_grain_in", "manifest_in",
+           "loads_layout_h", "manifest_grain_rows", "manifest_txt",
            "options_md", "out_clean_in", "out_refuse_in", "preset_checks_in", "speed_presets",
            "files", "write", "stale"]
 
@@ -45,6 +45,7 @@ def files(model: Model, root: Path, deck: str = "decks", docs: str = "docs") -> 
     from .. import flat
     lib = f"{deck}/lib"
     out = {f"{deck}/in.tadd": flat.deck(model, model.n_cups),
+           f"{deck}/manifest.txt": manifest_txt(model, model.n_cups),
            f"{lib}/seeds.in": seeds.seeds_in(model.max_cups),
            f"{lib}/checks.in": checks_in(model),
            f"{lib}/grain_defaults.in": grain_defaults_in(model),

@@ -40,65 +40,46 @@ def _grain_tables(model: Model):
             if any(c.per_grain for c in o.columns)]
 
 
-def _first_of_grain(what: str) -> List[str]:
-    """The head of a step run for each cup that does for its grain on the grain's first cup."""
-    return _head(f"Cup ${{k}}: if it is the first cup of its grain, {what}.") + [
-        "variable first_this equal v_first_of_grain_cup${k}",
-        'if "${first_this} == 0" then "jump SELF first_of_grain_done"']
-
-
-def _each_grain(step: str) -> List[str]:
-    return [f"variable cup_step string {step}",
-            "include ${deck_dir}/lib/each_cup.in"]
-
-
 def _manifest_rows(o: Output, cup: bool) -> List[str]:
-    file = o.file.replace("{k}", "${k}")
-    rows = []
-    if o.per_cup == cup:
-        rows.append(f'print "file {file} {o.kind}" append ${{out}}/manifest.txt screen no')
+    """A file's rows of manifest.txt, its cup's (``{k}`` left for the cup) or the mill's."""
+    rows = [f"file {o.file} {o.kind}"] if o.per_cup == cup else []
     for c in o.columns:
-        if c.per_grain:
-            continue
-        if (o.per_cup or c.per_cup) == cup:
-            rows.append(f'print "column {file} {c.name.replace("{k}", "${k}")} {c.unit or "-"} '
-                        f'{c.quantity}" append ${{out}}/manifest.txt screen no')
+        if not c.per_grain and (o.per_cup or c.per_cup) == cup:
+            rows.append(f"column {o.file} {c.name} {c.unit or '-'} {c.quantity}")
     return rows
 
 
-def manifest_in(model: Model) -> str:
-    lines = _head("manifest.txt: the files the deck writes into the run folder and the columns "
-                  "of its tables with their units (tadd_post.runs reads the run folder by it).")
-    lines.append('print "# the files of this run folder: file NAME KIND; column FILE COLUMN '
-                 'UNIT QUANTITY (docs/options.md, Outputs)" file ${out}/manifest.txt screen no')
-    deck_files = [o for o in model.outputs.values() if o.by == "deck"]
-    for o in deck_files:
-        if o.kind == "ave/time" or not o.per_cup:
-            lines += _manifest_rows(o, cup=False) if o.kind == "ave/time" else \
-                [f'print "file {o.file} {o.kind}" append ${{out}}/manifest.txt screen no']
-    lines += ["variable cup_step string manifest_cup", "include ${deck_dir}/lib/each_cup.in"]
-    if _grain_tables(model):
-        lines += _each_grain("manifest_grain")
-    return "\n".join(lines) + "\n"
+def _cup_row(row: str, k: int) -> str:
+    """A cup's row: ``{k}`` in its file and column names (not in the quantity) made cup k."""
+    words = row.split(" ")
+    return " ".join(w.replace("{k}", str(k)) if i in (1, 2) else w for i, w in enumerate(words))
 
 
-def manifest_grain_in(model: Model) -> str:
-    lines = _first_of_grain("the grain's columns (decks/lib/manifest.in)")
-    for o, cols in _grain_tables(model):
-        for c in cols:
-            name, quantity = (t.replace("{grain}", "${grain}") for t in (c.name, c.quantity))
-            lines.append(f'print "column {o.file} {name} {c.unit or "-"} {quantity}" '
-                         "append ${out}/manifest.txt screen no")
-    lines.append("label first_of_grain_done")
-    return "\n".join(lines) + "\n"
-
-
-def manifest_cup_in(model: Model) -> str:
-    lines = _head("manifest.txt: cup ${k}'s files and columns (decks/lib/manifest.in).")
+def manifest_txt(model: Model, n_cups: int) -> str:
+    """manifest.txt of a mill of ``n_cups`` cups but its per-grain rows: the files the deck
+    writes into the run folder and the columns of its tables with their units (tadd_post.runs
+    reads the run folder by it). Known before the run, so the deck copies it into the run
+    folder and appends only the rows of the grains in its cups (:func:`manifest_grain_rows`)."""
+    rows = ["# the files of this run folder: file NAME KIND; column FILE COLUMN UNIT QUANTITY "
+            "(docs/options.md, Outputs)"]
     for o in model.outputs.values():
+        # a table's columns; of the other files (grain dumps, the log) only the name
         if o.by == "deck" and o.kind == "ave/time":
-            lines += _manifest_rows(o, cup=True)
-    return "\n".join(lines) + "\n"
+            rows += _manifest_rows(o, cup=False)
+        elif o.by == "deck" and not o.per_cup:
+            rows.append(f"file {o.file} {o.kind}")
+    cup_rows = [r for o in model.outputs.values() if o.by == "deck" and o.kind == "ave/time"
+                for r in _manifest_rows(o, cup=True)]
+    for k in range(1, n_cups + 1):
+        rows += [_cup_row(r, k) for r in cup_rows]
+    return "\n".join(rows) + "\n"
+
+
+def manifest_grain_rows(model: Model) -> List[str]:
+    """The rows of manifest.txt of a grain's pooled columns (``{grain}`` left for the grain),
+    which the deck writes for the grains of its cups, after :func:`manifest_txt`."""
+    return [f"column {o.file} {c.name} {c.unit or '-'} {c.quantity}"
+            for o, cols in _grain_tables(model) for c in cols]
 
 
 def _run_files(model: Model):

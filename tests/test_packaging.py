@@ -123,8 +123,9 @@ def test_the_installed_package_is_the_built_copy_with_its_data(installed):
     assert Path(where) == package / "__init__.py" and in_checkout == "False"
     assert Path(deck) == package / "_data" / "decks" / "in.tadd"
     shipped = package / "_data"
-    for rel in ("decks/in.tadd", "decks/calibration.in", "decks/lib/run_deck.py",
-                "decks/grains/sorghum.in", "decks/grains/millet.in", "meshes/geometry.in",
+    for rel in ("decks/in.tadd", "decks/manifest.txt", "decks/calibration.in",
+                "decks/lib/run_deck.py", "decks/grains/sorghum.in", "decks/grains/millet.in",
+                "meshes/geometry.in",
                 "data/experiments/tadd_removal.csv", "data/grains/hull_fractions.csv"):
         assert (shipped / rel).read_bytes() == (ROOT / rel).read_bytes(), rel
     # every subpackage of the source is there; the stale build's module is not

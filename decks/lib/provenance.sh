@@ -3,9 +3,9 @@
 # whether the checkout has changes not committed), and the sha256 of the deck, the files it
 # includes and the generator of its samples (lib/sample.py), the calibration, the grain presets
 # its cups use (from OUT/run_info.txt), the meshes, the run's own copy of its deck
-# (OUT/deck/in.tadd, lib/run_deck.py) and the sample it read (OUT/deck/sample_cupK.in, the
-# placements of the first wave). The deck runs it once its grains are generated (LIGGGHTS's
-# shell, on process 0):
+# (OUT/deck/in.tadd, lib/run_deck.py) with its mill's manifest.txt, and the sample it read
+# (OUT/deck/sample_cupK.in, the placements of the first wave). The deck runs it once its
+# grains are generated (LIGGGHTS's shell, on process 0):
 #   provenance.sh OUT DECK_DIR DECK_FILE MESH_DIR MESH_FILE...
 # Each file line is 'sha256 HASH NAME', NAME relative to the deck folder (deck/...), to the
 # mesh folder (meshes/...) or to the run folder (run/...).
@@ -44,6 +44,7 @@ for m in "$@"; do
   hash "meshes/$m" "$meshes/$m"
 done
 hash run/deck/in.tadd "$out/deck/in.tadd"
+hash run/deck/manifest.txt "$out/deck/manifest.txt"
 for s in "$out"/deck/sample_cup*.in; do
   [ -f "$s" ] && hash "run/deck/$(basename "$s")" "$s"
 done

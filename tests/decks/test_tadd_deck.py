@@ -98,6 +98,7 @@ def _check_provenance(out, grains):
     expected.update({f"meshes/{m}": meshes / m for m in ("disk.stl", "cups.stl", "plate.stl")})
     # the run's own deck and the sample it read
     expected["run/deck/in.tadd"] = out / "deck" / "in.tadd"
+    expected["run/deck/manifest.txt"] = decks / "manifest.txt"
     expected.update({f"run/deck/{f.name}": f for f in (out / "deck").glob("sample_cup*.in")})
     assert prov.sha256 == {name: _sha256(path) for name, path in expected.items()}
 

@@ -398,7 +398,7 @@ def test_command_lines_are_counted_as_liggghts_reads_them():
 
 #: the most command lines (flat.command_lines) the default deck and the files it includes may
 #: have; the count of 2026-12-22 (python -m pytest tests/postproc/test_pp_model.py -k short -s)
-DECK_COMMAND_LINES = 1083
+DECK_COMMAND_LINES = 1081
 
 
 def test_the_default_deck_stays_short():

@@ -334,8 +334,7 @@ def _consolidation() -> List[str]:
         "variable settle_max   equal round(${max_consolidation}/0.05)",
         "variable settle loop ${settle_max}",
         "fix settle_drag all viscous ${settle_drag}",
-        "thermo_style custom step time atoms c_vmax v_lost",
-        "thermo_modify lost ignore norm no",
+        "# the progress lines are the generation's (thermo_style above)",
         "label consolidate",
         "  run ${settle_chunk}",
         '  if "${settle} >= ${settle_min} && ${vmax_now} < ${rest_speed}" then "jump SELF '

@@ -84,8 +84,8 @@ MESH_STLS  := $(MESH_NAMES:%=$(MESH_OUT)/%.stl)
 meshes: $(MESH_STLS) $(MESH_OUT)/geometry.in $(MESH_OUT)/in.tadd $(MESH_OUT)/manifest.txt
 
 # The flat deck of the mill of these meshes, beside them (postproc/tadd_post/model/flat.py; for
-# the default mill it is decks/in.tadd), with the mill's manifest.txt, which the deck copies into
-# each run folder: build/liggghts-abrasion -in $(MESH_OUT)/in.tadd runs it
+# the default mill it is decks/in.tadd), with the mill's manifest.txt, whose rows the deck writes
+# into each run folder's: build/liggghts-abrasion -in $(MESH_OUT)/in.tadd runs it
 # with -var mesh_dir $(MESH_OUT) when that is not build/meshes. The system's python3 (3.11, the
 # standard library's TOML reader) reads the model; rewritten only when its text changes.
 MESH_MODEL := $(wildcard postproc/tadd_post/model/*.py postproc/tadd_post/model/*/*.py postproc/tadd_post/model/experiment.toml postproc/tadd_post/seeds.py)

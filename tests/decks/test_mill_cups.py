@@ -118,9 +118,11 @@ def test_an_eight_cup_tadd_runs(tadd, meshes):
     assert header == (["TimeStep", "v_t_dehull"] + [f"v_pct_cup{k}" for k in range(1, 9)]
                       + ["v_pct_sorghum", "v_pct_millet"])
     assert all(rows[-1][header.index(f"v_pct_cup{k}")] > 0 for k in range(1, 9))
-    # the run folder's manifest: the 8-cup mill's (from beside its deck), then its grains' columns
+    # the run folder's manifest: the 8-cup mill's rows (from beside its deck, after its head of
+    # comments), then its grains' columns
     manifest = run.file("manifest.txt")
-    assert manifest.startswith((folder / "manifest.txt").read_text())
+    rows = [ln for ln in (folder / "manifest.txt").read_text().splitlines() if ln[:1] != "#"]
+    assert manifest.splitlines()[1:1 + len(rows)] == rows
     assert "file disk_cup8.txt ave/time" in manifest and "disk_cup9" not in manifest
     assert manifest.endswith("v_pct_sorghum % pct_sorghum\ncolumn removal.txt v_pct_millet % "
                              "pct_millet\n")

@@ -398,7 +398,7 @@ def test_command_lines_are_counted_as_liggghts_reads_them():
 
 #: the most command lines (flat.command_lines) the default deck and the files it includes may
 #: have; the count of 2026-12-22 (python -m pytest tests/postproc/test_pp_model.py -k short -s)
-DECK_COMMAND_LINES = 1081
+DECK_COMMAND_LINES = 1082
 
 
 def test_the_default_deck_stays_short():
@@ -419,18 +419,22 @@ def test_the_default_deck_stays_short():
 
 
 def test_the_manifest_lies_beside_each_deck(tmp_path):
-    """decks/manifest.txt is the default mill's (the deck copies it into each run folder);
-    --mill-deck writes a mill's beside its deck, a row set per cup."""
+    """decks/manifest.txt is the default mill's (the deck appends its rows to each run folder's
+    manifest.txt); --mill-deck writes a mill's beside its deck, a row set per cup."""
     m = model.default()
     text = (ROOT / "decks" / "manifest.txt").read_text()
     assert text == generate.manifest_txt(m, m.n_cups)
-    assert "shell /bin/cp ${deck_dir}/manifest.txt ${out}/manifest.txt" in (
-        ROOT / "decks" / "in.tadd").read_text()
+    head = [ln for ln in text.splitlines() if ln.startswith("#")]
+    rows = text.splitlines()[len(head):]
+    assert head[0] == f"# {generate.HEADER}." and rows and not any(r.startswith("#") for r in rows)
+    deck_text = (ROOT / "decks" / "in.tadd").read_text()
+    assert (f"shell tail -n +{len(head) + 1} ${{deck_dir}}/manifest.txt >> ${{out}}/manifest.txt"
+            in deck_text)
     assert main(["--mill-deck", "8", "--output", str(tmp_path / "in.tadd")]) == 0
-    eight = (tmp_path / "manifest.txt").read_text()
-    assert "shell /bin/cp ${mesh_dir}/manifest.txt" in (tmp_path / "in.tadd").read_text()
-    per_cup = [ln for ln in text.splitlines() if "cup1" in ln]
-    assert per_cup and len(eight.splitlines()) == len(text.splitlines()) + 2 * len(per_cup)
-    assert "file disk_cup8.txt ave/time" in eight and "disk_cup9" not in eight
+    eight = (tmp_path / "manifest.txt").read_text().splitlines()
+    assert "${mesh_dir}/manifest.txt >> ${out}/manifest.txt" in (tmp_path / "in.tadd").read_text()
+    per_cup = [r for r in rows if "cup1" in r]
+    assert per_cup and len(eight) == len(text.splitlines()) + 2 * len(per_cup)
+    assert "file disk_cup8.txt ave/time" in eight and not [r for r in eight if "disk_cup9" in r]
     # the grains' pooled columns are the run's (its cups' grains), not the mill's
     assert "pct_sorghum" not in text and "{grain}" not in text

@@ -11,7 +11,8 @@ from ... import seeds
 from ..generate.checks import _require
 from ..generate.grains import preset_checks_in
 from ..generate.options import _doc, _variable, speed_presets
-from ..generate.outputs import manifest_grain_rows, out_clean_in, out_refuse_in
+from ..generate.outputs import (MANIFEST_TITLE, manifest_grain_rows, manifest_txt, out_clean_in,
+                               out_refuse_in)
 from ..generate.text import _comment
 from .common import _block, _cups_default, _q
 
@@ -267,11 +268,16 @@ def manifest_file(deck_file: str) -> str:
 
 
 def _manifest(model: Model, n: int, manifest: str) -> List[str]:
-    """The run folder's manifest.txt: the mill's (known before the run) copied, then a row for
-    each grain's pooled columns, written by the grain's first cup (the cups' grains vary)."""
-    out = [*_comment("manifest.txt: the mill's files and columns (the model's, beside this "
-                     "deck), then the columns of each grain in the cups"),
-           f"shell /bin/cp {manifest} ${{out}}/manifest.txt"]
+    """The run folder's manifest.txt: its first line, the mill's rows (known before the run,
+    beside the deck under a head of comments), then a row for each grain's pooled columns,
+    written by the grain's first cup (the cups' grains vary)."""
+    head = next(i for i, ln in enumerate(manifest_txt(model, n).splitlines())
+                if not ln.startswith("#"))
+    out = [*_comment("manifest.txt: its first line, the mill's files and columns (the model's, "
+                     "beside this deck, after its head), then the columns of each grain in the "
+                     "cups"),
+           f'print "{MANIFEST_TITLE}" file ${{out}}/manifest.txt screen no',
+           f"shell tail -n +{head + 1} {manifest} >> ${{out}}/manifest.txt"]
     rows = manifest_grain_rows(model)
     for k in range(1, n + 1):
         grain = f"${{cup{k}}}"

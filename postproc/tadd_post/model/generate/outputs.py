@@ -55,13 +55,20 @@ def _cup_row(row: str, k: int) -> str:
     return " ".join(w.replace("{k}", str(k)) if i in (1, 2) else w for i, w in enumerate(words))
 
 
+#: the first line of a run folder's manifest.txt, which the deck writes
+MANIFEST_TITLE = ("# the files of this run folder: file NAME KIND; column FILE COLUMN UNIT QUANTITY "
+                  "(docs/options.md, Outputs)")
+
+
 def manifest_txt(model: Model, n_cups: int) -> str:
-    """manifest.txt of a mill of ``n_cups`` cups but its per-grain rows: the files the deck
-    writes into the run folder and the columns of its tables with their units (tadd_post.runs
-    reads the run folder by it). Known before the run, so the deck copies it into the run
-    folder and appends only the rows of the grains in its cups (:func:`manifest_grain_rows`)."""
-    rows = ["# the files of this run folder: file NAME KIND; column FILE COLUMN UNIT QUANTITY "
-            "(docs/options.md, Outputs)"]
+    """The rows of manifest.txt of a mill of ``n_cups`` cups but its per-grain ones, under a
+    head of comments: the files the deck writes into the run folder and the columns of its
+    tables with their units (tadd_post.runs reads the run folder by it). Known before the run:
+    the deck writes :data:`MANIFEST_TITLE`, appends these rows and then those of the grains in
+    its cups (:func:`manifest_grain_rows`)."""
+    rows = _head(f"The rows of manifest.txt of a run folder of a mill of {n_cups} cups, which "
+                 "the deck appends after its first line (the lines from the first that is no "
+                 "comment); the columns of the grains in the cups follow them.")
     for o in model.outputs.values():
         # a table's columns; of the other files (grain dumps, the log) only the name
         if o.by == "deck" and o.kind == "ave/time":

@@ -1,6 +1,7 @@
 """decks/in.tadd: short runs of the 6-cup TADD deck."""
 import hashlib
 import math
+import shutil
 import subprocess
 
 import pytest
@@ -122,6 +123,19 @@ def test_a_run_folder_reruns_from_its_own_deck(tadd):
     # its folder holds a run: the copy's default out is refused, nothing is overwritten
     refused = run_tadd(first.out, deck=copy, expect_ok=False)
     assert refused.returncode != 0 and "holds a previous run" in refused.output
+
+
+def test_a_deck_without_its_manifest_is_refused(tadd, tmp_path):
+    """The deck appends its mill's rows of manifest.txt (beside it) to the run folder's: a deck
+    folder without them stops the run before anything is written, naming the file."""
+    decks = tmp_path / "decks"
+    shutil.copytree(ROOT / "decks", decks)
+    (decks / "manifest.txt").unlink()
+    run = tadd("no_manifest", expect_ok=False, deck=decks / "in.tadd", deck_dir=decks, **QUICK)
+    errors = [line for line in run.output.splitlines() if line.startswith("ERROR")]
+    assert run.returncode != 0 and errors, run.output[-2000:]
+    assert f"no {decks}/manifest.txt" in errors[0] and "make model" in errors[0], errors[0]
+    assert "Step" not in run.output and not (run.out / "manifest.txt").exists()
 
 
 def test_without_abrasion_and_without_grain_pairs(tadd):

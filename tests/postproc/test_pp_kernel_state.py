@@ -128,6 +128,51 @@ def test_ou_rate_recovered_by_the_estimator():
     assert st.size_exponent == pytest.approx(3.0, abs=4 * st.size_exponent_se + 0.05)
 
 
+def sized_window(b, c, n=600, mu=1e-4, T=10.0, dt=0.1, seed=5):
+    """Kernels whose rate is mu exp(b lr + c lr^2) / mean, lr their log radius about the mean,
+    and nothing else: the demand their exact integral."""
+    rng = np.random.default_rng(seed)
+    r0 = 1e-3 * np.exp(rng.normal(0.0, 0.08, n))
+    lr = np.log(r0) - np.log(r0).mean()
+    p = np.exp(b * lr + c * lr ** 2)
+    p /= p.mean()
+    t = np.round(np.arange(int(round(T / dt)) + 1) * dt, 9)
+    D = mu * p[:, None] * t[None, :]
+    return pd.DataFrame({"run": "sized", "cup": 1, "grain": "g",
+                         "id": np.repeat(np.arange(1, n + 1), len(t)), "t_s": np.tile(t, n),
+                         "m0": 1e-5, "r0": np.repeat(r0, len(t)), "demand": D.ravel()}), lr, p
+
+
+def test_curved_size_term_recovered_and_carried():
+    b, c = -1.3, 1.7
+    win, lr, p = sized_window(b, c)
+    curved = estimate(win, "g", size_form="curved")
+    power = estimate(win, "g", size_form="power")
+    assert curved.size_form == "curved" and power.size_form == "power"
+    # the parabola in log-log is recovered exactly (no noise); the power law has none
+    assert curved.size_b == pytest.approx(b, abs=1e-6)
+    assert curved.size_c == pytest.approx(c, abs=1e-5)
+    assert power.size_c == 0.0 and power.size_b == pytest.approx(power.size_exponent - 3.0)
+    # the size factor is the kernels' own relative rate, the power law's is not at the ends
+    f = curved.size_factor(lr)
+    assert f / f.mean() == pytest.approx(p, rel=1e-9)
+    g = power.size_factor(lr)
+    big = lr > np.quantile(lr, 0.95)
+    assert np.all((g / g.mean())[big] < p[big])
+    # carried on without shrinking, each kernel keeps its own rate: D(t) = mu p t
+    mu = float(curved.cups["mean_rate"].iloc[0])
+    sim = simulate_cup(curved, curved.kernels, mu, [10.0, 50.0], PARAMS, HULL, clones=1,
+                       shrink=False, rng=1)
+    order = np.argsort(curved.kernels["id"].to_numpy())
+    assert sim["demand"][1][order] == pytest.approx(mu * p * 50.0, rel=1e-6)
+
+
+def test_bad_size_form_is_named():
+    win, _, _ = sized_window(-1.0, 0.0, n=50)
+    with pytest.raises(KernelStateError, match="size form 'cubic'"):
+        estimate(win, "g", size_form="cubic")
+
+
 def test_white_rates_give_the_white_form_and_their_diffusion():
     # tau far below the bin: the rate forgets within a bin; the spread grows as 2 K t with
     # K = sigma2 tau_eff; the persistent part alone stays

@@ -42,6 +42,11 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--clones", type=int, default=16, metavar="N",
                    help="Monte Carlo clones of each kernel (default 16)")
     p.add_argument("--seed", type=int, default=1, help="the Monte Carlo's seed (default 1)")
+    from ..kernel_state.estimate import SIZE_FORMS
+    p.add_argument("--size-form", choices=SIZE_FORMS, default="curved",
+                   help="how a kernel's persistent rate goes with its initial radius: curved (a "
+                        "parabola in log-log, the default: validation/kernel_state/README.md) "
+                        "or power (R0^(beta - 3))")
     p.add_argument("--parameters", action="store_true",
                    help="print the fitted rate model of each grain instead of the curve")
     p.add_argument("--hull-left", metavar="PATH",
@@ -62,7 +67,7 @@ def _body(args: argparse.Namespace) -> int:
               "endosperm": float(info.extra.get("endosperm", "1"))}
     tables, hulls = [], []
     for grain in info.grain_types:
-        st = ks.estimate(win, grain)
+        st = ks.estimate(win, grain, size_form=args.size_form)
         if args.parameters:
             tables.append(st.summary())
             continue

@@ -27,6 +27,8 @@ DEFAULT_BIN_S = 0.1
 #: the model forms :func:`estimate` can choose between: the relative rate's time-varying part
 #: white (forgotten within two rate bins) or an Ornstein-Uhlenbeck part relaxing with tau
 FORMS = ("white", "ou")
+#: how a kernel's persistent rate goes with its initial radius (:func:`estimate`)
+SIZE_FORMS = ("curved", "power")
 
 
 @dataclass
@@ -52,6 +54,22 @@ class GrainState:
     acf: pd.DataFrame     # lag_s acf n_pairs fitted
     cups: pd.DataFrame    # run cup n_kernels mean_rate (1/s, at the window's end state) ...
     kernels: pd.DataFrame = field(repr=False, default=None)  # run cup id m0 r0 D_end xbar
+    # the size term's shape: a kernel's persistent rate ~ exp(size_b lr + size_c lr^2), lr its
+    # log initial radius about its cup's mean; size_c = 0 is the power law R0^(beta - 3)
+    size_b: float = None
+    size_c: float = 0.0
+    size_c_se: float = 0.0
+    size_form: str = "power"
+
+    def __post_init__(self):
+        if self.size_b is None:
+            self.size_b = self.size_exponent - 3.0
+
+    def size_factor(self, lr0) -> np.ndarray:
+        """The size term of kernels of log initial radius ``lr0`` (about their cup's mean), not
+        yet normalised to their cup's mean."""
+        lr0 = np.asarray(lr0, float)
+        return np.exp(self.size_b * lr0 + self.size_c * lr0 ** 2)
 
     @property
     def white(self) -> float:
@@ -71,7 +89,8 @@ class GrainState:
             "persistent_var": self.persistent_var, "diffusion_s": self.diffusion,
             "size_var": self.size_var,
             "size_exponent": self.size_exponent, "size_exponent_se": self.size_exponent_se,
-            "skewness": self.skewness, "form": self.form}])
+            "skewness": self.skewness, "form": self.form, "size_form": self.size_form,
+            "size_b": self.size_b, "size_c": self.size_c, "size_c_se": self.size_c_se}])
 
 
 def _fit_acf(lags: np.ndarray, acf: np.ndarray, weights: np.ndarray, bin_s: float):
@@ -92,15 +111,23 @@ def _fit_acf(lags: np.ndarray, acf: np.ndarray, weights: np.ndarray, bin_s: floa
 
 
 def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
-             form: str = "auto", max_lag_frac: float = 0.5) -> GrainState:
+             form: str = "auto", max_lag_frac: float = 0.5,
+             size_form: str = "curved") -> GrainState:
     """Fit the rate model of ``grain`` from a window table (:func:`window_demand`).
 
     ``form``: ``white`` (the time-varying part of a kernel's rate is forgotten within the
     rate bins: a random walk of its demand), ``ou`` (it relaxes with the fitted tau), or
     ``auto``: ou when the fitted tau is longer than two rate bins and its share above 0.05,
-    white otherwise. Lags up to ``max_lag_frac`` of the window enter the ACF's fit."""
+    white otherwise. Lags up to ``max_lag_frac`` of the window enter the ACF's fit.
+
+    ``size_form``: how a kernel's persistent rate goes with its initial radius, ``power``
+    (R0^(beta - 3): a straight line in log-log) or ``curved`` (a parabola in log-log, its
+    curvature fitted with its standard error; docs/kernel_state.md says why)."""
     if form not in FORMS + ("auto",):
         raise KernelStateError(f"kernel state: form {form!r}: choose white, ou or auto")
+    if size_form not in SIZE_FORMS:
+        raise KernelStateError(f"kernel state: size form {size_form!r}: choose "
+                               + " or ".join(SIZE_FORMS))
     if not bin_s > 0:
         raise KernelStateError(f"kernel state: rate bin {bin_s!r} s must be > 0")
     d = window[window["grain"] == grain]
@@ -168,6 +195,13 @@ def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
         se = float(np.sqrt(np.sum(resid ** 2) / (ok.sum() - 2) / np.sum(lr[ok] ** 2)))
     else:      # one size: the window cannot tell; the law's own form at a fixed load
         slope, se = -3.0, np.nan
+    b2, c2, c2_se = slope, 0.0, 0.0
+    if size_form == "curved" and ok.sum() > 4 and np.var(lr[ok]) > 0:
+        A = np.column_stack([np.ones(ok.sum()), lr[ok], lr[ok] ** 2])
+        coef, *_ = np.linalg.lstsq(A, lm[ok], rcond=None)
+        res = lm[ok] - A @ coef
+        cov = np.sum(res ** 2) / (ok.sum() - 3) * np.linalg.pinv(A.T @ A)
+        b2, c2, c2_se = float(coef[1]), float(coef[2]), float(np.sqrt(max(cov[2, 2], 0.0)))
     # P and K from var(t) t^2 = P t^2 + 2 K t, past two rate bins (where the fast part has
     # forgotten its start; the ACF says within ~0.2 s in the TADD)
     tg = np.array(sorted(growth))
@@ -179,7 +213,7 @@ def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
     Ag = np.column_stack([tg[keep] ** 2, 2.0 * tg[keep]])
     (P, K), *_ = np.linalg.lstsq(Ag, vg[keep] * tg[keep] ** 2, rcond=None)
     P, K = max(float(P), 0.0), max(float(K), 0.0)
-    size_factor = np.exp(slope * lr)
+    size_factor = np.exp(b2 * lr + c2 * lr ** 2)
     size_var = float(np.var(size_factor / size_factor.mean()))
     cups = pd.DataFrame(cups_rows)
     acf_table = pd.DataFrame({"grain": grain, "lag_s": lags, "acf": acf, "n_pairs": den,
@@ -188,4 +222,5 @@ def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
                       n_cups=len(cups), v=v, c=c, a=a, tau=tau, persistent_var=P,
                       diffusion=K, size_var=size_var, size_exponent=slope + 3.0,
                       size_exponent_se=se, skewness=sk, form=form, acf=acf_table, cups=cups,
-                      kernels=kernels)
+                      kernels=kernels, size_b=b2, size_c=c2, size_c_se=c2_se,
+                      size_form=size_form)

@@ -77,10 +77,10 @@ def simulate_cup(state: GrainState, kernels: pd.DataFrame, mu: float, times: Seq
     n = len(kernels) * clones
     m0 = np.repeat(kernels["m0"].to_numpy(float), clones)
     D = np.repeat(kernels["D_end"].to_numpy(float), clones)
-    # the persistent rate: the kernel's size (R0^(beta-3), the window's slope), times what
+    # the persistent rate: the kernel's size (the window's size term), times what
     # the window saw of the rest, shrunk to the share that persists and drawn about it
     lr0 = kernels["lr0"].to_numpy(float)
-    size = np.exp((state.size_exponent - 3.0) * lr0)
+    size = state.size_factor(lr0)
     size /= size.mean()
     xres = (1.0 + kernels["xbar"].to_numpy(float)) / size - 1.0
     R = max(0.0, state.persistent_var - state.size_var)

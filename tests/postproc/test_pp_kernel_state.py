@@ -232,3 +232,11 @@ def test_a_run_folder_through_the_command(tmp_path, capsys):
     assert got.loc[5.0, "pct_removed"] == pytest.approx(100.0 * xT, rel=1e-6)
     assert cli.main(["kernel-state", str(run), "--to", "4"]) == 1
     assert "--to 4: not past the window's end, 5 s" in capsys.readouterr().err
+    # the size term's form is the command's to choose, and is reported with the parameters
+    for form in ("power", "curved"):
+        assert cli.main(["kernel-state", str(run), "--to", "60", "--parameters",
+                         "--size-form", form]) == 0
+        assert form in capsys.readouterr().out
+    with pytest.raises(SystemExit):
+        cli.main(["kernel-state", str(run), "--to", "60", "--size-form", "cubic"])
+    assert "--size-form: invalid choice: 'cubic'" in capsys.readouterr().err

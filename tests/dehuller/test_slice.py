@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from tadd_post import launch, model, readers
+from tadd_post.errors import FileFormatError
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = "decks/dehuller/in.slice"
@@ -166,8 +167,28 @@ def test_slice_outputs_the_loads_and_the_torque(tiny_runs):
         assert (driven <= 0).all()
         assert list(readers.read_key_values(folder / "run_info.txt", "run_info")) == [
             d["key"] for d in model.default().deck("dehuller").output("run_info.txt").keys]
+        # the loads: the TADD's layout with the slice's kinds, its six meshes then grain-grain
+        # (the removal table's mesh labels); every contact sample lands in one bin of each of
+        # its simulated force, true-stiffness force and normal energy (the end bins take the
+        # rest), so the three histograms of a kind hold the same count: a column read under
+        # the wrong kind or quantity would not
         lines = [l for l in (folder / "forces.txt").read_text().splitlines() if not l.startswith("#")]
-        assert lines[0].split()[1] == "48" and len(lines[1].split()) == 1 + 2 + 4 * 7
+        meshes = tuple(c.label for c in model.default().deck("dehuller").output("removal.txt").columns
+                       if c.label)
+        kinds = meshes + ("grain-grain",)
+        assert len(meshes) == 6
+        assert lines[0].split()[1] == "48" and len(lines[1].split()) == 1 + 3 + 7 * len(kinds)
+        loads = readers.read_loads(folder / "forces.txt", kinds=kinds)
+        last = loads[loads["step"] == loads["step"].max()]
+        counts = last.groupby(["kind", "quantity"])["value"].sum().unstack()
+        assert set(counts.index) == set(kinds)
+        assert counts["force_n"].sum() > 0
+        for q in ("force_true_n", "energy_j"):
+            assert (counts[q] == counts["force_n"]).all(), counts
+        # a contact is loaded at most once per sample: loadings never outnumber samples
+        assert (counts["loading_force_true_n"] <= counts["force_n"]).all(), counts
+        with pytest.raises(FileFormatError, match="52 columns"):
+            readers.read_loads(folder / "forces.txt")
 
 
 HELD = """atom_style granular

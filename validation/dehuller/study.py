@@ -41,7 +41,6 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 DECK = "decks/dehuller/in.slice"
 STRENGTHS = ROOT / "data" / "grains" / "kernel_strength.csv"
-LOAD_BINS = 48
 
 # ---- the continuous mill that the measured cost is scaled to (README.md, "The mill") -------
 # its geometry is meshes/dehuller/geometry.in's (12 discs in a 0.54 m barrel); the hold-up and
@@ -119,27 +118,11 @@ def read_kernels(folder: Path, file: str = "kernels_final.txt") -> pd.DataFrame:
 
 
 def read_load_histograms(path: Path) -> pd.DataFrame:
-    """The last block of forces.txt (counts since the milling began), tidy: kind quantity bin
-    low value, quantity force_n, force_true_n, energy_j, friction_work_j."""
-    lines = [l for l in path.read_text().splitlines() if l.strip() and not l.startswith("#")]
-    blocks = []
-    k = 0
-    while k < len(lines):
-        step, nrows = map(int, lines[k].split())
-        blocks.append(np.array([list(map(float, l.split()[1:])) for l in lines[k + 1:k + 1 + nrows]]))
-        k += 1 + nrows
-    last = blocks[-1]
-    kinds = meshes() + ("kernel",)
-    if last.shape != (LOAD_BINS, 2 + 4 * len(kinds)):
-        raise SystemExit(f"{path}: expected {LOAD_BINS} bins x {2 + 4 * len(kinds)} columns, got {last.shape}")
-    rows = []
-    for i, kind in enumerate(kinds):
-        for j, q in enumerate(("force_n", "force_true_n", "energy_j", "friction_work_j")):
-            low = last[:, 1] if q == "energy_j" else last[:, 0]
-            for b in range(LOAD_BINS):
-                rows.append({"kind": kind, "quantity": q, "bin": b, "low": low[b],
-                             "value": last[b, 2 + 4 * i + j]})
-    return pd.DataFrame(rows)
+    """The last block of forces.txt (counts since the milling began), tidy (the TADD's reader,
+    tadd_post.readers.read_loads, with the slice's kinds): kind quantity bin low high value."""
+    loads = readers.read_loads(path, kinds=meshes() + ("grain-grain",))
+    last = loads[loads["step"] == loads["step"].max()]
+    return last.drop(columns=["step", "cup"]).reset_index(drop=True)
 
 
 def analyse(folder: Path) -> Dict[str, object]:

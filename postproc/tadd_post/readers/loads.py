@@ -65,7 +65,7 @@ def _blocks(path: Path, lines):
     return blocks
 
 
-def read_loads(path) -> pd.DataFrame:
+def read_loads(path, kinds=None) -> pd.DataFrame:
     """``forces.txt``, tidy: ``step cup kind quantity bin low high value``, one row per block,
     cup, kind, quantity and bin. ``quantity`` is one of :data:`LOAD_QUANTITIES`: ``force_n``,
     ``force_true_n`` and ``energy_j`` count contact samples (a contact counts once per update
@@ -75,7 +75,11 @@ def read_loads(path) -> pd.DataFrame:
     loadings (a contact pressing over consecutive updates, once, at its peak) by their peak;
     ``loading_tangential_energy_j`` counts loadings by 1/2 m* v_t^2 at their impact's first sample.
     ``low``/``high`` are the bin's edges in N (J for the energies). Counts and work are since
-    the fix was defined (the spin-up, in the TADD deck)."""
+    the fix was defined (the spin-up, in the TADD deck).
+
+    ``kinds`` names the kinds of contact in the fix's order (its wall meshes, then grain-grain)
+    for a deck other than the TADD's (the dehuller's slice: its six meshes, then grain-grain);
+    by default the TADD's, told apart by the number of columns (:data:`LOAD_KINDS`)."""
     path = Path(path)
     if not path.exists():
         raise MissingFileError(path)
@@ -87,14 +91,16 @@ def read_loads(path) -> pd.DataFrame:
     blocks = _blocks(path, path.read_text().splitlines())
     nrows, ncols = blocks[0][1].shape
     # per kind a block of the quantities, and optionally one column more a kind after the blocks
+    choices = dict(LOAD_KINDS) if kinds is None else {len(kinds) - 1: tuple(kinds)}
     layouts = {LOAD_FIXED + w * (m + 1): (m, w > len(LOAD_QUANTITIES))
-               for m in LOAD_KINDS for w in (len(LOAD_QUANTITIES), len(LOAD_QUANTITIES) + 1)}
+               for m in choices for w in (len(LOAD_QUANTITIES), len(LOAD_QUANTITIES) + 1)}
     if ncols not in layouts:
+        meshes = " or ".join(str(m) for m in choices)
         raise FileFormatError(path, f"{ncols} columns: expected the cup, the 2 bin edges and "
                                     f"{len(LOAD_QUANTITIES)} per kind of contact (and optionally one "
-                                    f"more a kind) for 2 or 3 meshes")
+                                    f"more a kind) for {meshes} meshes")
     n_meshes, tangential = layouts[ncols]
-    kinds = LOAD_KINDS[n_meshes]
+    kinds = choices[n_meshes]
     n_cups = nrows // LOAD_BINS
     bins = np.arange(LOAD_BINS)
     edges = {q: LOAD_LOW[q] * 10.0 ** (bins / LOAD_BINS_PER_DECADE) for q in LOAD_LOW}

@@ -23,6 +23,7 @@ from pathlib import Path
 
 #: the files of the deck folder a run includes (the grain presets come from its cups)
 INCLUDED = ["lib/checks.in", "lib/grain_defaults.in", "lib/sample.py", "lib/run_deck.py",
+            "lib/resume_tables.py",
             "lib/provenance.sh", "calibration.in"]
 INDEX = re.compile(r'^(\s*"?\s*variable\s+)([A-Za-z_][A-Za-z_0-9]*)(\s+index\s+)(\S+?)("?\s*&?)$')
 

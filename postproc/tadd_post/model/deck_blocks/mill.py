@@ -8,6 +8,7 @@ from typing import List
 
 from .. import Model
 from .common import M, _block, _pair_matrix, _per_type, _walls
+from .resume import resume_box, resume_jump, resume_walls_at_rest
 from .setup import _info_prints, _manifest, _run_deck_line
 
 
@@ -33,7 +34,7 @@ def _mill(model: Model, n: int) -> List[str]:
         "# meshes' types bound those in use, as LIGGGHTS wants, whichever cups are empty)",
         "variable type_disk equal 1",
         f"variable type_wall equal {n + 2}",
-        f"create_box    {n + 2} mill",
+        resume_box(n),
         "neighbor      ${skin} bin",
         "neigh_modify  delay 0",
         "timestep      ${dt}",
@@ -79,7 +80,7 @@ def _mill(model: Model, n: int) -> List[str]:
         "# each contact's force for fix abrasive/wear (not in benchmark runs, -var abrasion 0)",
         "fix cups  all mesh/surface file ${mesh_dir}/${cup_mesh} type ${type_wall}",
         "fix plate all mesh/surface file ${mesh_dir}/plate.stl type ${type_wall}"]
-    lines += _walls("0")
+    lines += resume_walls_at_rest()
     lines += [
         "# -var plate plane: the cover plate as LIGGGHTS's analytic plane at the cups' rim, same "
         "material",
@@ -114,6 +115,7 @@ def _mill(model: Model, n: int) -> List[str]:
         "variable step_now equal step",
         "variable vmax_now equal c_vmax",
         "variable lost_now equal v_lost",
+        *resume_jump(),
         "",
         "# the run folder: its stages, options (run_info.txt), files and columns (manifest.txt)",
         'print "generation 0" file ${out}/stages.txt']

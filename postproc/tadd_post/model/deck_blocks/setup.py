@@ -15,6 +15,7 @@ from ..generate.outputs import (manifest_cup_in, manifest_grain_in, manifest_in,
                                out_refuse_in)
 from ..generate.text import _comment
 from .common import _block, _cups_default, _q
+from .resume import resume_checks
 
 
 def _options(model: Model, n: int) -> List[str]:
@@ -226,10 +227,11 @@ def _out_folder(model: Model) -> List[str]:
                    "-var overwrite 1 replaces it: its outputs are deleted first.")
     refuse = [ln for ln in out_refuse_in(model).splitlines() if ln.startswith("require")]
     clean = [ln for ln in out_clean_in(model).splitlines() if ln.startswith("shell")]
-    lines.append('if "${overwrite} == 0" then &')
+    lines.append('if "${overwrite} == 0 && ${resume} == 0" then &')
     lines += [f'  "{_q(ln)}" &' for ln in refuse[:-1]] + [f'  "{_q(refuse[-1])}"']
     lines.append('if "${overwrite} == 1 && ${check_only} == 0" then &')
     lines += [f'  "{ln}" &' for ln in clean[:-1]] + [f'  "{clean[-1]}"']
+    lines += resume_checks()
     lines += ["# -var check_only 1 (tadd-post run, before it starts a run): every option is good; "
               "nothing is run or written",
               'if "${check_only} == 1" then "print \'${deck_file}: every option checked; nothing '
@@ -237,7 +239,9 @@ def _out_folder(model: Model) -> List[str]:
               "# LIGGGHTS handles 'shell mkdir' itself, without -p; /bin/mkdir goes to the "
               "system shell",
               "shell /bin/mkdir -p ${out}/dump ${out}/deck",
-              "log ${out}/log.liggghts"]
+              "# a resumed run's log goes on from the stopped run's",
+              'if "${resume} == 1" then "log ${out}/log.liggghts append" else '
+              '"log ${out}/log.liggghts"']
     return lines
 
 

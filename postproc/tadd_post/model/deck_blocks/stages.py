@@ -9,6 +9,8 @@ from typing import List
 from .. import Model
 from ..generate.outputs import _split, _tables
 from .common import _block, _walls
+from .resume import (checkpoint_runs, dehull_start, resume_at_speed, resume_block,
+                     resume_join, resume_spun_up, resume_undump)
 
 
 def _flow_sampling() -> List[str]:
@@ -84,7 +86,7 @@ def _cup_outputs(model: Model, k: int) -> List[str]:
         f"compute bed_{c}     {c} reduce ave v_grain_speed v_spin_{c} z",
         f"compute top_{c}     {c} reduce max z",
         f'if "${{n_{c}}} > 0" then "fix flow_{c} all ave/time ${{touch_steps}} ${{flow_repeat}} '
-        f'${{flow_steps}} {cols} start ${{flow_start}} file ${{out}}/{table.of_cup(k)}"',
+        f'${{flow_steps}} {cols} start ${{flow_start}} file ${{tables}}/{table.of_cup(k)}"',
         f'if "${{first_of_grain_{c}}} == 1" then "variable pct_column_{c} string v_pct_{grain}" '
         f'else "variable pct_column_{c} string \'\'"']
 
@@ -135,6 +137,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'print "spinup ${step_now}" append ${out}/stages.txt',
         'print "=== Stage 3/4: the disk spins up to ${rpm} rpm in ${spinup} s ==="',
         'if "${abrasion} == 0" then "jump SELF spin_up"',
+        *resume_block(),
         "# Bran removal on every sliding contact from here on (a real sample is poured in "
         "unharmed); the",
         "# cup wall is a cylinder of radius cup_radius around the grain, the disk and the plate "
@@ -170,20 +173,20 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "(f_wear[4], a",
         "# scalar ParaView colours by: examples/paraview/README.md), removed mass, initial "
         "radius, hull left",
+        resume_undump(),
         'if "${dump_steps} > 0" then &',
-        '  "undump grains_vtk" "undump grains_txt" &',
         '  "dump grains_vtk all custom/vtk ${dump_steps} ${out}/dump/grains_*.vtk id type v_cup '
         'x y z vx vy vz f_wear[4] radius mass f_wear[1] f_wear[2] f_wear[3]" &',
         '  "dump grains_txt all custom ${dump_steps} ${out}/dump/grains_*.txt id type v_cup x y '
         'z vx vy vz f_wear[4] radius mass f_wear[1] f_wear[2] f_wear[3] f_wear[5]"']
+    lines += resume_spun_up()
     lines += _spin_up(n)
+    lines += resume_at_speed()
     lines += _block("8. Stage 4: dehulling at speed for the retention time, with its tables",
                     "the clock starts here (stages.txt, run_info.txt); the tables' columns are "
                     "the model's (docs/options.md, Outputs)")
     lines += [
-        "variable dehull_start equal ${step_now}",
-        'print "dehulling ${dehull_start}" append ${out}/stages.txt',
-        'print "dehull_start_step ${dehull_start}" append ${out}/run_info.txt',
+        *dehull_start(),
         "variable t_dehull equal (step-${dehull_start})*dt",
         "variable dehull_steps equal round(${retention}/${dt})",
         "thermo_modify lost ignore norm no",
@@ -196,11 +199,11 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'in removal.txt, contacts.txt and on screen are simulated; tadd-post reports experiment '
         'time)\'"',
         f"fix removal all ave/time 1 1 ${{out_steps}} {names('removal.txt')} {grain_cols} "
-        "file ${out}/removal.txt",
+        "file ${tables}/removal.txt",
         "variable contact_every equal round(0.001/${dt})",
         "variable contact_repeat equal ${out_steps}/${contact_every}",
         f"fix contacts all ave/time ${{contact_every}} ${{contact_repeat}} ${{out_steps}} "
-        f"{names('contacts.txt')} file ${{out}}/contacts.txt",
+        f"{names('contacts.txt')} file ${{tables}}/contacts.txt",
         "# where the bran goes (kg, all grains, since the spin-up): removed by the disk, the cup "
         "walls",
         "# and the cover plate (f_wear[8], [9], [10]: the walls' meshes in their order) and by "
@@ -216,7 +219,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'if "${breakage} == 1" then "variable mass0_all equal f_breakage[7]" else '
         '"variable mass0_all equal c_mass_all+f_wear[1]"',
         f"fix wear_split all ave/time 1 1 ${{out_steps}} {names('wear_split.txt')} "
-        "file ${out}/wear_split.txt"]
+        "file ${tables}/wear_split.txt"]
     lines += _breakage_outputs(model, n, names("breakage.txt"))
     lines += [
         "# sliding contacts and their mean shear stress tau = |F_t| / (pi a^2), sampled every 1 "
@@ -224,7 +227,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "variable sliding_contacts equal f_wear[5]",
         "variable shear_stress     equal f_wear[6]",
         f"fix sliding all ave/time ${{contact_every}} ${{contact_repeat}} ${{out_steps}} "
-        f"{names('sliding.txt')} file ${{out}}/sliding.txt",
+        f"{names('sliding.txt')} file ${{tables}}/sliding.txt",
         "# the loads of the contacts (fix abrasive/wear's global array, its doc page: \"the "
         "loads\"): per",
         "# cup and kind of contact (disk, cup walls, cover plate unless plane, grain-grain) the "
@@ -237,12 +240,12 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "  \"variable loads_columns string '" + " ".join(f"f_wear[{i}]" for i in range(1, 22))
         + "'\"",
         "fix loads all ave/time 1 1 ${out_steps} ${loads_columns} mode vector file "
-        "${out}/forces.txt",
+        "${tables}/forces.txt",
         "# progress: simulated seconds of dehulling and % removed of each grain so far",
         f"thermo_style custom step v_t_dehull atoms {grain_cols} f_wear[2] f_wear[5] f_wear[6] "
         "v_lost",
         "thermo_modify lost ignore norm no",
-        "run ${dehull_steps}"]
+        *checkpoint_runs()]
     return lines
 
 
@@ -261,7 +264,7 @@ def _breakage_outputs(model: Model, n: int, columns: str) -> List[str]:
     for k in range(1, n + 1):
         lines += [f"variable {name}_cup{k} equal f_breakage[{k}][{col}]" for name, col in entries]
     lines.append(f'if "${{breakage}} == 1" then "fix breakage_table all ave/time 1 1 '
-                 f'${{out_steps}} {columns} file ${{out}}/{o.file}"')
+                 f'${{out_steps}} {columns} file ${{tables}}/{o.file}"')
     return lines
 
 
@@ -293,7 +296,8 @@ def _end(model: Model, n: int) -> List[str]:
         'stands for ${retention_experiment} s of the experiment)\'"',
         f"thermo_style custom step {removal} {grain_cols} v_lost",
         "thermo_modify lost ignore norm no",
-        "run 0"]
+        "run 0",
+        *resume_join()]
     lines += [f'print "  cup{k} ${{cup{k}}}: ${{pct_cup{k}}} %"' for k in cups]
     lines += [f'if "${{first_of_grain_cup{k}}} == 1" then "variable pct_grain_cup{k} equal '
               f'v_pct_${{cup{k}}}" "print \'  ${{cup{k}}}: ${{pct_grain_cup{k}}} %\'"'

@@ -7,7 +7,11 @@ fresh folder runs/NAME-DATE-TIME (or --out DIR; a folder holding a run is refuse
 --overwrite), through the same mpirun command as sweeps and bench. A progress bar follows the
 four stages (generation, consolidation, spin-up, dehulling) with the simulated time done, the %
 removed so far, the wall time and an estimate of the time left. Then RUN_DIR/report.md is
-written. Run it from anywhere: the deck runs in the source tree, the output goes where asked."""
+written. Run it from anywhere: the deck runs in the source tree, the output goes where asked.
+
+--resume RUN goes on with a stopped run from its newest checkpoint (a run writes them with
+checkpoint_every=S, seconds of retention), with the options it was run with (RUN/deck/in.tadd
+has them as its defaults), and ends with the tables the run would have had unstopped."""
 
 from __future__ import annotations
 
@@ -33,6 +37,9 @@ def get_parser() -> argparse.ArgumentParser:
                        help="output folder (default: a fresh runs/NAME-DATE-TIME)")
     where.add_argument("--name", default="tadd",
                        help="name of the fresh output folder runs/NAME-DATE-TIME (default tadd)")
+    where.add_argument("--resume", metavar="RUN", type=Path,
+                       help="resume the stopped run in RUN from its newest checkpoint, with its "
+                            "own options (it was run with checkpoint_every=S)")
     p.add_argument("--runs-dir", metavar="DIR", type=Path, default=Path("runs"),
                    help="folder of the fresh output folders (default runs)")
     p.add_argument("--overwrite", action="store_true",
@@ -56,9 +63,17 @@ def _body(args: argparse.Namespace) -> int:
             print(f"{opt.name:18s} {opt.default:14s} {opt.doc}")
         return 0
     variables = frontend.parse_assignments(args.pairs, args.assignments)
-    rc, out = frontend.run(variables, out=args.out, name=args.name, runs_dir=args.runs_dir,
-                           np=args.np, mpirun=args.mpirun, overwrite=args.overwrite,
-                           deck_path=args.deck, dry_run=args.dry_run)
+    if args.resume is not None:
+        if variables or args.overwrite or args.dry_run:
+            given = " ".join([f"{k}={v}" for k, v in variables.items()]
+                             + ["--overwrite"] * args.overwrite + ["--dry-run"] * args.dry_run)
+            raise frontend.ResumeError(f"--resume {args.resume} goes on with the run's own "
+                                       f"options (its deck/in.tadd); it takes no {given}")
+        rc, out = frontend.resume(args.resume, np=args.np, mpirun=args.mpirun)
+    else:
+        rc, out = frontend.run(variables, out=args.out, name=args.name, runs_dir=args.runs_dir,
+                               np=args.np, mpirun=args.mpirun, overwrite=args.overwrite,
+                               deck_path=args.deck, dry_run=args.dry_run)
     if rc != 0 or args.dry_run or args.no_report:
         return rc
     return report_command.main([str(out)] + (["--experiments", args.experiments]

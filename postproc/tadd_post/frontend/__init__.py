@@ -36,6 +36,7 @@ from .options import (REPLACE_HINT, RESERVED, OptionError, _CUP_OPTION, check_gr
                       tadd_post_words)
 from .progress import (MIN_RATE_STEPS, PLAN_KEYS, REDRAW_S, STAGE_WHAT, STAGES, Progress,
                        _fmt_wall, follow, plan_of)
+from .resuming import CHECKPOINT, ResumeError, checkpoint_of
 from .stopping import (STOP_GRACE_S, STOP_SIGNALS, STOPPED_RC, Stopped, _catch_stop_signals,
                        _ignore_stop_signals, _restore_signals, _say, stop_run)
 
@@ -43,7 +44,7 @@ __all__ = ["SCREEN", "REPLACE_HINT", "RESERVED", "OptionError", "check_grains", 
            "check_values", "fresh_out_dir", "parse_assignments", "tadd_post_words",
            "MIN_RATE_STEPS", "PLAN_KEYS", "REDRAW_S", "STAGE_WHAT", "STAGES", "Progress",
            "follow", "plan_of", "STOP_GRACE_S", "STOP_SIGNALS", "STOPPED_RC", "Stopped",
-           "stop_run", "run"]
+           "stop_run", "run", "CHECKPOINT", "ResumeError", "checkpoint_of", "resume"]
 
 #: the screen output of a run, kept in its folder
 SCREEN = "screen.txt"
@@ -53,9 +54,13 @@ def run(variables: Mapping[str, str], out: Optional[Path] = None, name: str = "t
         runs_dir: Path = Path("runs"), np: int = 1, mpirun: Optional[str] = None,
         overwrite: bool = False, deck_path: Path = deck.DECK, dry_run: bool = False,
         stream: TextIO = sys.stdout, tty: Optional[bool] = None,
-        launcher: Path = launch.LAUNCHER, replace_hint: str = "") -> Tuple[int, Path]:
+        launcher: Path = launch.LAUNCHER, replace_hint: str = "",
+        resume: bool = False) -> Tuple[int, Path]:
     """Check, launch and follow one run; returns (exit status, output folder).
-    ``replace_hint``: what to say of an ``out`` holding a run (:func:`check_values`)."""
+    ``replace_hint``: what to say of an ``out`` holding a run (:func:`check_values`).
+    ``resume``: the run in ``out`` goes on from its newest checkpoint (``-var resume 1``;
+    :func:`tadd_post.frontend.resuming.resume` checks it has one); its screen output is
+    appended to the stopped run's."""
     deck_path = Path(deck_path).resolve()
     options = deck.options(deck_path)
     check_names(variables, options, deck_path)
@@ -74,6 +79,8 @@ def run(variables: Mapping[str, str], out: Optional[Path] = None, name: str = "t
                 if k in options and k not in variables}
     variables.update(paths.run_dirs(deck_path, cwd, defaults))
     launch.check_launcher(launcher, Path(variables.get("mesh_dir", launch.MESH_DIR)))
+    if resume:
+        variables["resume"] = "1"
     check_values(deck_path, out, variables, overwrite, cwd, launcher, replace_hint)
     if overwrite:
         variables["overwrite"] = "1"
@@ -106,10 +113,24 @@ def run(variables: Mapping[str, str], out: Optional[Path] = None, name: str = "t
     finally:
         _restore_signals(old_handlers)
         if out.is_dir():
-            (out / SCREEN).write_text("".join(screen))
+            with open(out / SCREEN, "a" if resume else "w") as f:
+                f.write("".join(screen))
     if rc != 0 and rc not in STOPPED_RC:
         tail = "".join(screen[-15:])
         stream.write(f"LIGGGHTS stopped with exit status {rc}; last lines:\n{tail}")
     elif rc == 0:
         stream.write(f"done in {_fmt_wall(progress.clock() - progress.t0)}: {out}\n")
     return rc, out
+
+
+def resume(run_dir: Path, np: int = 1, mpirun: Optional[str] = None,
+           stream: TextIO = sys.stdout, tty: Optional[bool] = None,
+           launcher: Path = launch.LAUNCHER) -> Tuple[int, Path]:
+    """Resume the stopped run in ``run_dir`` from its newest checkpoint, with the options it
+    was run with (``RUN/deck/in.tadd`` has them as its defaults); the progress as for a new
+    run. A folder without a checkpoint is refused (:func:`checkpoint_of`)."""
+    run_dir = Path(run_dir).resolve()
+    restart, step = checkpoint_of(run_dir)
+    stream.write(f"resume: {run_dir} from {restart.relative_to(run_dir)} (step {step})\n")
+    return run({}, out=run_dir, np=np, mpirun=mpirun, deck_path=run_dir / "deck" / "in.tadd",
+               stream=stream, tty=tty, launcher=launcher, resume=True)

@@ -17,7 +17,8 @@ from ..errors import TaddPostError
 
 #: options the front end sets itself
 RESERVED = {"out": "use --out DIR (or --name)", "overwrite": "use --overwrite",
-            "check_only": "set by tadd-post run to check the options"}
+            "check_only": "set by tadd-post run to check the options",
+            "resume": "use tadd-post run --resume RUN"}
 
 
 class OptionError(TaddPostError):

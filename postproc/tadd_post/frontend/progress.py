@@ -125,6 +125,8 @@ class Progress:
         if self.stage == 3:
             return max(self.wait_steps() + spin - done, 0.0) + ret
         if self.stage == 4:
+            if self.t_dehull is not None:   # by the clock: a resumed run starts mid-retention
+                return max(ret - self._steps(self.t_dehull), 0.0)
             return max(ret - done, 0.0)
         return 0.0
 

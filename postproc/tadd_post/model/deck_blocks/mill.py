@@ -8,7 +8,7 @@ from typing import List
 
 from .. import Model
 from .common import M, _block, _pair_matrix, _per_type, _walls
-from .resume import resume_box, resume_jump, resume_walls_at_rest
+from .resume import resume_box, resume_jump
 from .setup import _info_prints, _manifest, _run_deck_line
 
 
@@ -80,7 +80,7 @@ def _mill(model: Model, n: int) -> List[str]:
         "# each contact's force for fix abrasive/wear (not in benchmark runs, -var abrasion 0)",
         "fix cups  all mesh/surface file ${mesh_dir}/${cup_mesh} type ${type_wall}",
         "fix plate all mesh/surface file ${mesh_dir}/plate.stl type ${type_wall}"]
-    lines += resume_walls_at_rest()
+    lines += _walls("0")
     lines += [
         "# -var plate plane: the cover plate as LIGGGHTS's analytic plane at the cups' rim, same "
         "material",

@@ -86,7 +86,7 @@ def _cup_outputs(model: Model, k: int) -> List[str]:
         f"compute bed_{c}     {c} reduce ave v_grain_speed v_spin_{c} z",
         f"compute top_{c}     {c} reduce max z",
         f'if "${{n_{c}}} > 0" then "fix flow_{c} all ave/time ${{touch_steps}} ${{flow_repeat}} '
-        f'${{flow_steps}} {cols} start ${{flow_start}} file ${{tables}}/{table.of_cup(k)}"',
+        f'${{flow_steps}} {cols} start ${{flow_start}} file ${{out}}/{table.of_cup(k)}"',
         f'if "${{first_of_grain_{c}}} == 1" then "variable pct_column_{c} string v_pct_{grain}" '
         f'else "variable pct_column_{c} string \'\'"']
 
@@ -105,6 +105,7 @@ def _spin_up(n: int) -> List[str]:
         "variable ramp_steps equal round(${spinup}/${dt}/4)",
         "variable pad equal v_out_steps*ceil((step+4*v_ramp_steps)/v_out_steps)-(step+4*"
         "v_ramp_steps)",
+        resume_spun_up(),
         "run ${pad}"]
     for r in range(1, 5):
         walls = _walls(f"${{omega_ramp{r}}}")
@@ -179,7 +180,6 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'x y z vx vy vz f_wear[4] radius mass f_wear[1] f_wear[2] f_wear[3]" &',
         '  "dump grains_txt all custom ${dump_steps} ${out}/dump/grains_*.txt id type v_cup x y '
         'z vx vy vz f_wear[4] radius mass f_wear[1] f_wear[2] f_wear[3] f_wear[5]"']
-    lines += resume_spun_up()
     lines += _spin_up(n)
     lines += resume_at_speed()
     lines += _block("8. Stage 4: dehulling at speed for the retention time, with its tables",
@@ -199,11 +199,11 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'in removal.txt, contacts.txt and on screen are simulated; tadd-post reports experiment '
         'time)\'"',
         f"fix removal all ave/time 1 1 ${{out_steps}} {names('removal.txt')} {grain_cols} "
-        "file ${tables}/removal.txt",
+        "file ${out}/removal.txt",
         "variable contact_every equal round(0.001/${dt})",
         "variable contact_repeat equal ${out_steps}/${contact_every}",
         f"fix contacts all ave/time ${{contact_every}} ${{contact_repeat}} ${{out_steps}} "
-        f"{names('contacts.txt')} file ${{tables}}/contacts.txt",
+        f"{names('contacts.txt')} file ${{out}}/contacts.txt",
         "# where the bran goes (kg, all grains, since the spin-up): removed by the disk, the cup "
         "walls",
         "# and the cover plate (f_wear[8], [9], [10]: the walls' meshes in their order) and by "
@@ -219,7 +219,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'if "${breakage} == 1" then "variable mass0_all equal f_breakage[7]" else '
         '"variable mass0_all equal c_mass_all+f_wear[1]"',
         f"fix wear_split all ave/time 1 1 ${{out_steps}} {names('wear_split.txt')} "
-        "file ${tables}/wear_split.txt"]
+        "file ${out}/wear_split.txt"]
     lines += _breakage_outputs(model, n, names("breakage.txt"))
     lines += [
         "# sliding contacts and their mean shear stress tau = |F_t| / (pi a^2), sampled every 1 "
@@ -227,7 +227,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "variable sliding_contacts equal f_wear[5]",
         "variable shear_stress     equal f_wear[6]",
         f"fix sliding all ave/time ${{contact_every}} ${{contact_repeat}} ${{out_steps}} "
-        f"{names('sliding.txt')} file ${{tables}}/sliding.txt",
+        f"{names('sliding.txt')} file ${{out}}/sliding.txt",
         "# the loads of the contacts (fix abrasive/wear's global array, its doc page: \"the "
         "loads\"): per",
         "# cup and kind of contact (disk, cup walls, cover plate unless plane, grain-grain) the "
@@ -240,7 +240,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "  \"variable loads_columns string '" + " ".join(f"f_wear[{i}]" for i in range(1, 22))
         + "'\"",
         "fix loads all ave/time 1 1 ${out_steps} ${loads_columns} mode vector file "
-        "${tables}/forces.txt",
+        "${out}/forces.txt",
         "# progress: simulated seconds of dehulling and % removed of each grain so far",
         f"thermo_style custom step v_t_dehull atoms {grain_cols} f_wear[2] f_wear[5] f_wear[6] "
         "v_lost",
@@ -264,7 +264,7 @@ def _breakage_outputs(model: Model, n: int, columns: str) -> List[str]:
     for k in range(1, n + 1):
         lines += [f"variable {name}_cup{k} equal f_breakage[{k}][{col}]" for name, col in entries]
     lines.append(f'if "${{breakage}} == 1" then "fix breakage_table all ave/time 1 1 '
-                 f'${{out_steps}} {columns} file ${{tables}}/{o.file}"')
+                 f'${{out_steps}} {columns} file ${{out}}/{o.file}"')
     return lines
 
 

@@ -1,0 +1,98 @@
+"""A run stopped mid-dehulling and resumed from its newest checkpoint (-var checkpoint_every S,
+tadd-post run --resume RUN) ends with the same tables, byte for byte, as the same run not
+stopped; bad checkpoint options and a folder without a checkpoint are refused by name."""
+import filecmp
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from tadd_runner import QUICK, ROOT, run_tadd
+
+from tadd_post import frontend
+
+TADD_POST = Path(sys.executable).with_name("tadd-post")
+
+# six cups of 15 grains, 0.6 s of dehulling, a checkpoint every 0.2 s (steps 14400 and 20800
+# after the clock's start at 8000: dt 3.125e-5 s)
+RESUMABLE = dict(QUICK, retention=0.6, output_every=0.05, dump_every=0.1, checkpoint_every=0.2)
+#: what a stopped and resumed run must end with as the run not stopped did
+TABLES = ["removal.txt", "wear_split.txt", "contacts.txt", "sliding.txt", "forces.txt",
+          "stages.txt", "grains_final.txt", "forces_final.txt"] + \
+         [f"disk_cup{k}.txt" for k in range(1, 7)]
+
+
+def _stopped_run(out):
+    """tadd-post run with checkpoints, stopped by SIGTERM once its first checkpoint is
+    written (mid-dehulling: 0.2 of 0.6 s)."""
+    words = [f"{k}={v}" for k, v in RESUMABLE.items()]
+    proc = subprocess.Popen([str(TADD_POST), "run", "--out", str(out), "--no-report", *words],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, errors="replace")
+    latest = out / "restart" / "latest.txt"
+    deadline = time.monotonic() + 600
+    while not latest.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGTERM)
+    said, _ = proc.communicate(timeout=120)
+    return proc.returncode, said
+
+
+@pytest.mark.liggghts
+def test_a_stopped_run_resumes_to_the_tables_of_the_run_not_stopped(tmp_path):
+    whole = run_tadd(tmp_path / "whole", **RESUMABLE)
+    assert sorted(p.name for p in (whole.out / "restart").glob("*.restart")) == \
+        ["checkpoint_14400.restart", "checkpoint_20800.restart"]      # the newest two kept
+    stopped = tmp_path / "stopped"
+    rc, said = _stopped_run(stopped)
+    assert rc == 128 + signal.SIGTERM, said                           # stopped, not finished
+    assert "end" not in (stopped / "stages.txt").read_text()
+    assert not (stopped / "grains_final.txt").exists()
+    latest = (stopped / "restart" / "latest.txt").read_text()
+    assert "checkpoint_14400.restart" in latest or "checkpoint_20800.restart" in latest
+
+    proc = subprocess.run([str(TADD_POST), "run", "--resume", str(stopped), "--no-report"],
+                          cwd=ROOT, capture_output=True, text=True, errors="replace",
+                          timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "resume: " in proc.stdout and "stage 4/4 dehulling" in proc.stdout
+    for name in TABLES:
+        assert filecmp.cmp(whole.out / name, stopped / name, shallow=False), name
+    last = sorted((whole.out / "dump").glob("grains_*.txt"), key=lambda p: int(p.stem[7:]))[-1]
+    assert filecmp.cmp(last, stopped / "dump" / last.name, shallow=False), last.name
+    # the tables do reach the end of the retention, past the checkpoint resumed from
+    rows = [ln for ln in (stopped / "removal.txt").read_text().splitlines()
+            if not ln.startswith("#")]
+    assert [float(r.split()[1]) for r in rows] == pytest.approx(
+        [0.05 * k for k in range(13)], abs=1e-9)
+    assert not (stopped / "restart" / "part").exists()               # joined and removed
+    assert (stopped / "restart" / "resumes.txt").read_text().startswith("resume ")
+
+
+@pytest.mark.liggghts
+@pytest.mark.parametrize("variables,message", [
+    ({"checkpoint_every": -1}, "-var checkpoint_every must be >= 0 s, got -1"),
+    ({"checkpoint_every": 0.07, "output_every": 0.05},
+     "-var checkpoint_every must be 0 or a whole number of output intervals (-var output_every "
+     "0.05 s), got 0.07"),
+    ({"resume": 2}, "-var resume must be 0 or 1, got 2"),
+    ({"resume": 1}, "-var resume 1 goes on with the dehulling of the run in"),
+    ({"resume": 1, "checkpoint_every": 0.5},
+     "holds no checkpoint (restart/latest.txt); a run writes them with -var checkpoint_every S"),
+])
+def test_bad_checkpoint_options_are_refused_by_name(tmp_path, variables, message):
+    run = run_tadd(tmp_path / "bad", expect_ok=False, check_only=1, **variables)
+    assert run.returncode != 0
+    assert message in run.output
+
+
+def test_resume_of_a_folder_without_a_checkpoint_is_refused(tmp_path):
+    (tmp_path / "deck").mkdir()
+    (tmp_path / "deck" / "in.tadd").write_text("# a run's deck\n")
+    with pytest.raises(frontend.ResumeError, match=r"the run holds no checkpoint "
+                                                   r"\(restart/latest.txt\)"):
+        frontend.resume(tmp_path)
+    with pytest.raises(frontend.ResumeError, match="not a run folder"):
+        frontend.resume(tmp_path / "nothing")

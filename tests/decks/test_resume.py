@@ -96,3 +96,19 @@ def test_resume_of_a_folder_without_a_checkpoint_is_refused(tmp_path):
         frontend.resume(tmp_path)
     with pytest.raises(frontend.ResumeError, match="not a run folder"):
         frontend.resume(tmp_path / "nothing")
+
+
+def test_the_progress_of_a_resumed_run_counts_from_its_clock():
+    # a resumed run's stage 4 starts at step 20800, 0.4 s into a 0.6 s retention at dt 3.125e-5
+    # s: what is left is 0.2 s (6400 steps), not the whole retention from its first row
+    plan = {"dt": 3.125e-5, "spinup": 0.1, "retention": 0.6, "min_consolidation": 0.05,
+            "wear_speedup": 1.0}
+    p = frontend.Progress(plan)
+    p.feed("=== Resuming the run in runs/x at step 20800, 0.4 s into the dehulling ===")
+    p.feed("=== Stage 4/4: dehulling at 1500 rpm for 0.6 s ===")
+    p.feed("    Step       t_dehull    Atoms       pct_sorg       pct_mill ")
+    p.feed("   20800            0.4       90          0.02           0.01 ")
+    assert p.steps_left() == pytest.approx(0.2 / 3.125e-5)
+    p.feed("   22400           0.45       90          0.03           0.02 ")
+    assert p.steps_left() == pytest.approx(0.15 / 3.125e-5)
+    assert "4/4 dehulling 0.45/0.6 s" in p.stage_text()

@@ -57,6 +57,11 @@ def deck(model: Model, n_cups: int, deck_file: str = "${deck_dir}/in.tadd") -> s
         "#   build/liggghts-abrasion -in OUT/deck/in.tadd -var out NEW",
         "# reruns it to the same tables at the same np; provenance.txt has the sha256 of each "
         "file.",
+        "# A long run: -var checkpoint_every S writes a checkpoint every S s of retention into "
+        "OUT/restart/;",
+        "#   build/liggghts-abrasion -in OUT/deck/in.tadd -var resume 1",
+        "# (tadd-post run --resume OUT) goes on from the newest to the tables of the run not "
+        "stopped.",
         "# " + "=" * (WIDTH - 2),
         "",
         "variable deck_dir  index decks",

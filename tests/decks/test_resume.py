@@ -112,3 +112,57 @@ def test_the_progress_of_a_resumed_run_counts_from_its_clock():
     p.feed("   22400           0.45       90          0.03           0.02 ")
     assert p.steps_left() == pytest.approx(0.15 / 3.125e-5)
     assert "4/4 dehulling 0.45/0.6 s" in p.stage_text()
+
+
+def _resume_tables():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("resume_tables",
+                                                  ROOT / "decks" / "lib" / "resume_tables.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+SCALAR = "# Time-averaged data for fix removal\n# TimeStep v_t_dehull v_pct_cup1\n"
+VECTOR = ("# Time-averaged data for fix loads\n# TimeStep Number-of-rows\n"
+          "# Row f_wear[1] f_wear[2]\n")
+
+
+def _vector(step, value):
+    return f"{step} 2\n1 1 {value}\n2 1 {value + 1}\n"
+
+
+def test_the_tables_are_joined_at_the_checkpoint_and_through_a_second_resume(tmp_path):
+    """The stopped run's rows up to the checkpoint's step, the resumed run's after it, for a
+    row table and a vector one; a row the stop cut short is dropped; a resume that was itself
+    stopped is joined first by the next; the clock ends on the checkpoint's time exactly."""
+    rt = _resume_tables()
+    (tmp_path / "restart").mkdir()
+    # stopped after step 300 (checkpoint at 200), the row of 400 cut short by the stop
+    (tmp_path / "removal.txt").write_text(
+        SCALAR + "100 0 0.1\n200 0.5 0.2\n300 1 0.3\n400 1.5 0.")
+    (tmp_path / "forces.txt").write_text(VECTOR + _vector(100, 1) + _vector(200, 2)
+                                         + _vector(300, 3) + "400 2\n1 1 4\n")
+    (tmp_path / "screen.txt").write_text("not a table\n")
+    rt.start(tmp_path, 200, 0.6499999999999999, 3.125e-5)
+    part = tmp_path / "restart" / "part"
+    assert sorted(p.name for p in part.iterdir()) == ["clock.txt", "forces.txt", "from_step",
+                                                      "removal.txt"]
+    before, last = (part / "clock.txt").read_text().splitlines()[1:]
+    assert int(before) == 199 and 199 * 3.125e-5 + float(last) == 0.6499999999999999
+    # the resumed run writes its tables anew from its checkpoint; it is stopped after 400
+    (tmp_path / "removal.txt").write_text(SCALAR + "200 0.5 0.2\n300 1 0.31\n400 1.5 0.41\n")
+    (tmp_path / "forces.txt").write_text(VECTOR + _vector(200, 2) + _vector(300, 30)
+                                         + _vector(400, 40))
+    rt.start(tmp_path, 300, 0.9, 3.125e-5)           # the second resume, from step 300
+    (tmp_path / "removal.txt").write_text(SCALAR + "300 1 0.31\n400 1.5 0.42\n500 2 0.52\n")
+    (tmp_path / "forces.txt").write_text(VECTOR + _vector(300, 30) + _vector(400, 41)
+                                         + _vector(500, 51))
+    rt.join(tmp_path)
+    assert not part.exists()
+    assert (tmp_path / "removal.txt").read_text() == (
+        SCALAR + "100 0 0.1\n200 0.5 0.2\n300 1 0.31\n400 1.5 0.42\n500 2 0.52\n")
+    assert (tmp_path / "forces.txt").read_text() == (
+        VECTOR + _vector(100, 1) + _vector(200, 2) + _vector(300, 30) + _vector(400, 41)
+        + _vector(500, 51))
+    assert (tmp_path / "screen.txt").read_text() == "not a table\n"

@@ -15,9 +15,11 @@ from tadd_post import frontend
 
 TADD_POST = Path(sys.executable).with_name("tadd-post")
 
-# six cups of 15 grains, 0.6 s of dehulling, a checkpoint every 0.2 s (steps 14400 and 20800
-# after the clock's start at 8000: dt 3.125e-5 s)
-RESUMABLE = dict(QUICK, retention=0.6, output_every=0.05, dump_every=0.1, checkpoint_every=0.2)
+# six cups of 15 grains, 1 s of dehulling, a checkpoint every 0.2 s (steps 14400, 20800,
+# 27200 and 33600 after the clock's start at 8000: dt 3.125e-5 s); the stop after the first
+# leaves the run 0.8 s to go, seconds of wall time
+RESUMABLE = dict(QUICK, retention=1.0, output_every=0.05, dump_every=0.1, checkpoint_every=0.2)
+CHECKPOINTS = [f"checkpoint_{s}.restart" for s in (14400, 20800, 27200, 33600)]
 #: what a stopped and resumed run must end with as the run not stopped did
 TABLES = ["removal.txt", "wear_split.txt", "contacts.txt", "sliding.txt", "forces.txt",
           "stages.txt", "grains_final.txt", "forces_final.txt"] + \
@@ -26,7 +28,7 @@ TABLES = ["removal.txt", "wear_split.txt", "contacts.txt", "sliding.txt", "force
 
 def _stopped_run(out):
     """tadd-post run with checkpoints, stopped by SIGTERM once its first checkpoint is
-    written (mid-dehulling: 0.2 of 0.6 s)."""
+    written (mid-dehulling: 0.2 of 1 s)."""
     words = [f"{k}={v}" for k, v in RESUMABLE.items()]
     proc = subprocess.Popen([str(TADD_POST), "run", "--out", str(out), "--no-report", *words],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -44,14 +46,14 @@ def _stopped_run(out):
 def test_a_stopped_run_resumes_to_the_tables_of_the_run_not_stopped(tmp_path):
     whole = run_tadd(tmp_path / "whole", **RESUMABLE)
     assert sorted(p.name for p in (whole.out / "restart").glob("*.restart")) == \
-        ["checkpoint_14400.restart", "checkpoint_20800.restart"]      # the newest two kept
+        CHECKPOINTS[2:]                                               # the newest two kept
     stopped = tmp_path / "stopped"
     rc, said = _stopped_run(stopped)
     assert rc == 128 + signal.SIGTERM, said                           # stopped, not finished
     assert "end" not in (stopped / "stages.txt").read_text()
     assert not (stopped / "grains_final.txt").exists()
     latest = (stopped / "restart" / "latest.txt").read_text()
-    assert "checkpoint_14400.restart" in latest or "checkpoint_20800.restart" in latest
+    assert latest.splitlines()[1] in CHECKPOINTS
 
     proc = subprocess.run([str(TADD_POST), "run", "--resume", str(stopped), "--no-report"],
                           cwd=ROOT, capture_output=True, text=True, errors="replace",
@@ -66,7 +68,7 @@ def test_a_stopped_run_resumes_to_the_tables_of_the_run_not_stopped(tmp_path):
     rows = [ln for ln in (stopped / "removal.txt").read_text().splitlines()
             if not ln.startswith("#")]
     assert [float(r.split()[1]) for r in rows] == pytest.approx(
-        [0.05 * k for k in range(13)], abs=1e-9)
+        [0.05 * k for k in range(21)], abs=1e-9)
     assert not (stopped / "restart" / "part").exists()               # joined and removed
     assert (stopped / "restart" / "resumes.txt").read_text().startswith("resume ")
 

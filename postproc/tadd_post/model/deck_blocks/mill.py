@@ -8,6 +8,7 @@ from typing import List
 
 from .. import Model
 from .common import M, _block, _pair_matrix, _per_type, _walls
+from .resume import resume_box, resume_jump
 from .setup import _info_prints, _manifest, _run_deck_line
 
 
@@ -34,7 +35,7 @@ def _mill(model: Model, n: int, manifest: str = "${deck_dir}/manifest.txt") -> L
         "# meshes' types bound those in use, as LIGGGHTS wants, whichever cups are empty)",
         "variable type_disk equal 1",
         f"variable type_wall equal {n + 2}",
-        f"create_box    {n + 2} mill",
+        resume_box(n),
         "neighbor      ${skin} bin",
         "neigh_modify  delay 0",
         "timestep      ${dt}",
@@ -115,6 +116,7 @@ def _mill(model: Model, n: int, manifest: str = "${deck_dir}/manifest.txt") -> L
         "variable step_now equal step",
         "variable vmax_now equal c_vmax",
         "variable lost_now equal v_lost",
+        *resume_jump(),
         "",
         "# the run folder: its stages, options (run_info.txt), files and columns (manifest.txt)",
         'print "generation 0" file ${out}/stages.txt']

@@ -9,6 +9,8 @@ from typing import List
 from .. import Model
 from ..generate.outputs import _split, _tables
 from .common import _block, _walls
+from .resume import (checkpoint_runs, dehull_start, resume_at_speed, resume_block,
+                     resume_join, resume_spun_up, resume_undump)
 
 
 def _flow_sampling() -> List[str]:
@@ -103,6 +105,7 @@ def _spin_up(n: int) -> List[str]:
         "variable ramp_steps equal round(${spinup}/${dt}/4)",
         "variable pad equal v_out_steps*ceil((step+4*v_ramp_steps)/v_out_steps)-(step+4*"
         "v_ramp_steps)",
+        resume_spun_up(),
         "run ${pad}"]
     for r in range(1, 5):
         walls = _walls(f"${{omega_ramp{r}}}")
@@ -135,6 +138,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         'print "spinup ${step_now}" append ${out}/stages.txt',
         'print "=== Stage 3/4: the disk spins up to ${rpm} rpm in ${spinup} s ==="',
         'if "${abrasion} == 0" then "jump SELF spin_up"',
+        *resume_block(),
         "# Bran removal on every sliding contact from here on (a real sample is poured in "
         "unharmed); the",
         "# cup wall is a cylinder of radius cup_radius around the grain, the disk and the plate "
@@ -170,20 +174,19 @@ def _dehulling(model: Model, n: int) -> List[str]:
         "(f_wear[4], a",
         "# scalar ParaView colours by: examples/paraview/README.md), removed mass, initial "
         "radius, hull left",
+        resume_undump(),
         'if "${dump_steps} > 0" then &',
-        '  "undump grains_vtk" "undump grains_txt" &',
         '  "dump grains_vtk all custom/vtk ${dump_steps} ${out}/dump/grains_*.vtk id type v_cup '
         'x y z vx vy vz f_wear[4] radius mass f_wear[1] f_wear[2] f_wear[3]" &',
         '  "dump grains_txt all custom ${dump_steps} ${out}/dump/grains_*.txt id type v_cup x y '
         'z vx vy vz f_wear[4] radius mass f_wear[1] f_wear[2] f_wear[3] f_wear[5]"']
     lines += _spin_up(n)
+    lines += resume_at_speed()
     lines += _block("8. Stage 4: dehulling at speed for the retention time, with its tables",
                     "the clock starts here (stages.txt, run_info.txt); the tables' columns are "
                     "the model's (docs/options.md, Outputs)")
     lines += [
-        "variable dehull_start equal ${step_now}",
-        'print "dehulling ${dehull_start}" append ${out}/stages.txt',
-        'print "dehull_start_step ${dehull_start}" append ${out}/run_info.txt',
+        *dehull_start(),
         "variable t_dehull equal (step-${dehull_start})*dt",
         "variable dehull_steps equal round(${retention}/${dt})",
         "thermo_modify lost ignore norm no",
@@ -242,7 +245,7 @@ def _dehulling(model: Model, n: int) -> List[str]:
         f"thermo_style custom step v_t_dehull atoms {grain_cols} f_wear[2] f_wear[5] f_wear[6] "
         "v_lost",
         "thermo_modify lost ignore norm no",
-        "run ${dehull_steps}"]
+        *checkpoint_runs()]
     return lines
 
 
@@ -293,7 +296,8 @@ def _end(model: Model, n: int) -> List[str]:
         'stands for ${retention_experiment} s of the experiment)\'"',
         f"thermo_style custom step {removal} {grain_cols} v_lost",
         "thermo_modify lost ignore norm no",
-        "run 0"]
+        "run 0",
+        *resume_join()]
     lines += [f'print "  cup{k} ${{cup{k}}}: ${{pct_cup{k}}} %"' for k in cups]
     lines += [f'if "${{first_of_grain_cup{k}}} == 1" then "variable pct_grain_cup{k} equal '
               f'v_pct_${{cup{k}}}" "print \'  ${{cup{k}}}: ${{pct_grain_cup{k}}} %\'"'

@@ -14,8 +14,8 @@ DEB_PACKAGES := liggghts libliggghts-dev openmpi-bin libopenmpi-dev gmsh python3
 LIGGGHTS_INC := /usr/include/liggghts
 CXX          := mpicxx
 CXXFLAGS     ?= -O2 -g -std=c++11 -Wall -Wno-unused-parameter -Wno-unused-variable -Wno-sign-compare
-FIX_SOURCES  := fix_abrasion/fix_abrasive_wear.cpp fix_abrasion/contact_loads.cpp fix_abrasion/fix_kernel_breakage.cpp fix_abrasion/require.cpp fix_abrasion/fix_args.cpp fix_abrasion/wear_materials.cpp fix_abrasion/contact_walk.cpp fix_abrasion/liggghts_abrasion.cpp
-FIX_HEADERS  := fix_abrasion/fix_abrasive_wear.h fix_abrasion/contact_loads.h fix_abrasion/fix_kernel_breakage.h fix_abrasion/grain_state.h fix_abrasion/abrasion_law.h fix_abrasion/require.h fix_abrasion/fix_args.h fix_abrasion/wear_materials.h fix_abrasion/contact_walk.h fix_abrasion/loads_layout.h
+FIX_SOURCES  := fix_abrasion/fix_abrasive_wear.cpp fix_abrasion/contact_loads.cpp fix_abrasion/fix_kernel_breakage.cpp fix_abrasion/require.cpp fix_abrasion/fix_args.cpp fix_abrasion/wear_materials.cpp fix_abrasion/contact_walk.cpp fix_abrasion/wear_options.cpp fix_abrasion/wear_outputs.cpp fix_abrasion/liggghts_abrasion.cpp
+FIX_HEADERS  := fix_abrasion/fix_abrasive_wear.h fix_abrasion/contact_loads.h fix_abrasion/fix_kernel_breakage.h fix_abrasion/grain_state.h fix_abrasion/abrasion_law.h fix_abrasion/require.h fix_abrasion/fix_args.h fix_abrasion/wear_materials.h fix_abrasion/contact_walk.h fix_abrasion/wear_options.h fix_abrasion/wear_outputs.h fix_abrasion/loads_layout.h
 
 .PHONY: all deps debs venv build meshes model test test-fast mutants run validate sweep bench dropin clean
 

@@ -4,11 +4,13 @@
 ------------------------------------------------------------------------- */
 
 #include <math.h>
+#include <mpi.h>
 #include <stdio.h>
 #include <string.h>
 #include <string>
 
 #include "contact_walk.h"
+#include "abrasion_law.h"
 #include "fix_args.h"
 #include "fix_mesh_surface.h"
 #include "fix_wall_gran.h"
@@ -152,6 +154,26 @@ void ContactWalk::init_walls(bool thin)
     for (size_t k = 0; k < meshes_.size(); k++)
       if (strcmp(curvature_mesh_[c].c_str(), meshes_[k].mesh->id) == 0) found = true;
     if (!found) args_.fail("curvature: mesh is no longer in the walls of this fix", curvature_mesh_[c].c_str());
+  }
+}
+
+/* a grain of the group (bitmask groupbit) larger than a concave wall cannot touch it at one
+   point: say so before running */
+void ContactWalk::check_concave_radii(int groupbit) const
+{
+  for (size_t k = 0; k < meshes_.size(); k++) {
+    if (meshes_[k].curvature >= 0.0) continue;
+    double rmax = 0.0;
+    for (int i = 0; i < atom->nlocal; i++)
+      if ((atom->mask[i] & groupbit) && atom->radius[i] > rmax) rmax = atom->radius[i];
+    double rmax_all = 0.0;
+    MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (Abrasion::effective_radius(rmax_all, meshes_[k].curvature) <= 0.0) {
+      char msg[300];
+      snprintf(msg, sizeof(msg), "curvature of mesh %s: radius %g m is smaller than a grain (radius %g m)",
+               meshes_[k].mesh->id, -1.0 / meshes_[k].curvature, rmax_all);
+      args_.fail(msg);
+    }
   }
 }
 

@@ -82,6 +82,8 @@ class ContactWalk : protected Pointers {
   // at init: the walls by ID (decks may redefine them), their meshes, curvatures and storages;
   // thin: store the walls' contacts only on the steps the caller asks for
   void init_walls(bool thin);
+  // at init, after init_walls: no grain of the group (bitmask groupbit) too large for a concave mesh
+  void check_concave_radii(int groupbit) const;
   // at init: the pair style's storage at interval `every` (on = false: no grain contacts)
   void init_pair(bool on, int every);
   // the interval another consumer had asked of the pair style before, 0 for none

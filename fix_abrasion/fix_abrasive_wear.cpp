@@ -9,49 +9,25 @@
 ------------------------------------------------------------------------- */
 
 #include <math.h>
-#include <mpi.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <string>
 
 #include "fix_abrasive_wear.h"
-#include "fix_args.h"
-#include "contact_walk.h"
-#include "wear_materials.h"
 #include "atom.h"
-#include "comm.h"
-#include "domain.h"
 #include "error.h"
-#include "fix_contact_property_atom.h"
-#include "fix_contact_property_atom_wall.h"
-#include "fix_mesh_surface.h"
 #include "fix_property_atom.h"
 #include "grain_state.h"
-#include "fix_property_global.h"
-#include "fix_wall_gran.h"
-#include "force.h"
 #include "group.h"
 #include "memory.h"
 #include "modify.h"
-#include "pair_gran.h"
-#include "properties.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace ContactGeometry;
+using namespace WearColumns;
 
 namespace {
-
-// Version of the global restart record of this fix (7: removal per mesh, the number of cups and
-// the loads' histograms per cup of 7 quantities a kind, 101 state columns with the open
-// loadings, their shares, onsets and regimes).
-const double RESTART_VERSION = 7.0;
-
-const char *const KEYWORDS[] = {"wall", "shear_modulus", "model", "per", "curvature", "pair",
-                                "hull", "endosperm", "scale", "min_radius", "every", "cup_groups", NULL};
-
 
 int gcd(int a, int b) { while (b) { const int t = a % b; a = b; b = t; } return a; }
 
@@ -61,13 +37,8 @@ int gcd(int a, int b) { while (b) { const int t = a % b; a = b; b = t; } return 
 
 FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
   Fix(lmp, narg, arg),
-  args_(error, this, narg, arg, KEYWORDS),
+  args_(error, this, narg, arg, WearOptions::KEYWORDS),
   walk_(lmp, args_),
-  pair_on_(true),
-  endosperm_(1.0),
-  scale_(1.0),
-  min_radius_(0.5),
-  every_(1),
   n_meshes_(0),
   fix_state_(NULL),
   state_id_(NULL),
@@ -75,29 +46,23 @@ FixAbrasiveWear::FixAbrasiveWear(LAMMPS *lmp, int narg, char **arg) :
   dv_pair_(NULL),
   nmax_scratch_(0),
   pair_done_(false),
-  sliding_local_(0.0),
-  tau_sum_local_(0.0),
-  vector_step_(-1),
-  n_cups_(1),
   loads_(NULL),
-  array_step_(-1),
-  sampling_warned_(false)
+  outputs_(lmp, this)
 {
-  law_.model = Abrasion::MODEL_CAP;
-  law_.per = Abrasion::PER_DISTANCE;
-  law_.archard_k_over_h = 0.0;
-  law_.tau = 0.0;
-  hull_fraction_.assign(1, 1.0);
-
   if (!atom->radius_flag || !atom->rmass_flag)
     error->fix_error(FLERR, this, "needs per-grain radius and mass (atom_style granular or sphere)");
 
   int iarg = walk_.parse_walls(3);
   n_meshes_ = walk_.n_meshes();
-  iarg = parse_shear_modulus(narg, arg, iarg);
-  parse_keywords(narg, arg, iarg);
-  if (pair_on_) request_pair_storage();
-  declare_outputs();
+  opt_.parse(args_, walk_, iarg, atom->ntypes, group);
+  if (opt_.pair_on) request_pair_storage();
+  rad_mass_vary_flag = 1;   // ghosts must see the shrinking radius and mass
+  restart_global = 1;
+  nevery = opt_.every;      // end_of_step only on the steps that remove material
+  dv_mesh_.assign(n_meshes_, (double *)NULL);
+  const int n_cups = opt_.cup_groups.empty() ? 1 : (int)opt_.cup_groups.size();
+  loads_ = new ContactLoads(LOADS0, SLOT0, n_meshes_, n_cups);
+  outputs_.declare(n_meshes_, n_cups, loads_);
 
   state_id_ = new char[strlen(id) + 20];
   sprintf(state_id_, "abrasive_wear_%s", id);
@@ -114,136 +79,6 @@ FixAbrasiveWear::~FixAbrasiveWear()
   delete [] extlist;
 }
 
-/* ----------------------------------------------------------------------
-   the command line: wall IDs, then the optional moduli, then keywords in any order
-------------------------------------------------------------------------- */
-
-
-int FixAbrasiveWear::parse_shear_modulus(int narg, char **arg, int iarg)
-{
-  // optional: without it the moduli come from fix property/global shearModulusWear at init
-  if (iarg >= narg || strcmp(arg[iarg], "shear_modulus") != 0) return iarg;
-  iarg++;
-  while (iarg < narg && !args_.is_keyword(arg[iarg])) {
-    const double g = args_.number("shear_modulus", iarg);
-    if (g <= 0.0) args_.fail("shear_modulus must be > 0 (Pa), got", arg[iarg]);
-    shear_modulus_.push_back(g);
-    iarg++;
-  }
-  if ((int)shear_modulus_.size() != atom->ntypes) {
-    char msg[200];
-    snprintf(msg, sizeof(msg), "shear_modulus needs %d values (one per atom type), got %d",
-             atom->ntypes, (int)shear_modulus_.size());
-    error->fix_error(FLERR, this, msg);
-  }
-  return iarg;
-}
-
-void FixAbrasiveWear::parse_keywords(int narg, char **arg, int iarg)
-{
-  bool per_step_given = false;
-  while (iarg < narg) {
-    const char *key = arg[iarg];
-    if (strcmp(key, "model") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      if (strcmp(arg[iarg+1], "cap") == 0) {
-        law_.model = Abrasion::MODEL_CAP;
-        iarg += 2;
-      } else if (strcmp(arg[iarg+1], "archard") == 0) {
-        if (iarg + 3 >= narg || args_.is_keyword(arg[iarg+2]) || args_.is_keyword(arg[iarg+3]))
-          args_.fail("model archard needs K and H, e.g. 'model archard 1e-4 1e8'; got too few values after", "archard");
-        const double k = args_.number("model archard K", iarg+2);
-        const double h = args_.number("model archard H", iarg+3);
-        if (k <= 0.0) args_.fail("model archard: K must be > 0, got", arg[iarg+2]);
-        if (h <= 0.0) args_.fail("model archard: H must be > 0 (Pa), got", arg[iarg+3]);
-        law_.model = Abrasion::MODEL_ARCHARD;
-        law_.archard_k_over_h = k / h;
-        iarg += 4;
-      } else args_.fail("model must be 'cap' or 'archard', got", arg[iarg+1]);
-    } else if (strcmp(key, "per") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      if (strcmp(arg[iarg+1], "distance") == 0) { law_.per = Abrasion::PER_DISTANCE; iarg += 2; }
-      else if (strcmp(arg[iarg+1], "step") == 0) {
-        law_.per = Abrasion::PER_STEP; per_step_given = true; iarg += 2;
-      } else if (strcmp(arg[iarg+1], "time") == 0) {
-        iarg = parse_per_time(narg, arg, iarg);
-        per_step_given = true;
-      } else args_.fail("per must be 'distance', 'step' or 'time TAU', got", arg[iarg+1]);
-    } else if (strcmp(key, "curvature") == 0) {
-      iarg = walk_.parse_curvature(iarg);
-    } else if (strcmp(key, "pair") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      if (strcmp(arg[iarg+1], "yes") == 0) pair_on_ = true;
-      else if (strcmp(arg[iarg+1], "no") == 0) pair_on_ = false;
-      else args_.fail("pair must be 'yes' or 'no', got", arg[iarg+1]);
-      iarg += 2;
-    } else if (strcmp(key, "hull") == 0) {
-      iarg = parse_hull(narg, arg, iarg);
-    } else if (strcmp(key, "endosperm") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      endosperm_ = args_.number(key, iarg+1);
-      if (endosperm_ < 0.0) args_.fail("endosperm must be >= 0, got", arg[iarg+1]);
-      iarg += 2;
-    } else if (strcmp(key, "scale") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      scale_ = args_.number(key, iarg+1);
-      if (scale_ < 0.0) args_.fail("scale must be >= 0, got", arg[iarg+1]);
-      iarg += 2;
-    } else if (strcmp(key, "min_radius") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      min_radius_ = args_.number(key, iarg+1);
-      if (min_radius_ <= 0.0 || min_radius_ >= 1.0) args_.fail("min_radius must be in (0,1), got", arg[iarg+1]);
-      iarg += 2;
-    } else if (strcmp(key, "every") == 0) {
-      if (iarg + 1 >= narg) args_.fail("missing value after", key);
-      char *end = NULL;
-      const long n = strtol(arg[iarg+1], &end, 10);
-      if (end == arg[iarg+1] || *end != '\0' || n < 1 || n > 1000000000L)
-        args_.fail("every must be an integer >= 1, got", arg[iarg+1]);
-      every_ = (int)n;
-      iarg += 2;
-    } else if (strcmp(key, "cup_groups") == 0) {
-      iarg = args_.groups("cup_groups", iarg + 1, group, cup_groups_);
-    } else if (strcmp(key, "wall") == 0 || strcmp(key, "shear_modulus") == 0) {
-      args_.fail("keyword given twice or out of place (wall, then shear_modulus, come first):", key);
-    } else {
-      args_.fail("unknown keyword", key);
-    }
-  }
-  if (per_step_given && law_.model == Abrasion::MODEL_ARCHARD)
-    args_.fail("model archard removes K F_n s / H per slip distance; it has no per step or per time form:",
-                law_.per == Abrasion::PER_TIME ? "time" : "step");
-}
-
-/* per time TAU (all grains) or per time TAU_1 ... TAU_N (one per atom type; 0 for types that
-   never abrade, e.g. walls): one cap per TAU of sliding. Without values, TAU per type is the
-   material capTimeWear (read at init) */
-int FixAbrasiveWear::parse_per_time(int narg, char **arg, int iarg)
-{
-  law_.per = Abrasion::PER_TIME;
-  const int at = args_.per_type("per time", "TAU", iarg + 2, atom->ntypes, tau_);
-  if (tau_.empty()) return at;                       // from the material at init
-  for (size_t k = 0; k < tau_.size(); k++)
-    if (tau_[k] < 0.0 || (tau_.size() == 1 && tau_[k] == 0.0))
-      args_.fail("per time: TAU must be > 0 (s), got", arg[iarg + 2 + k]);
-  law_.tau = tau_[0];
-  return at;
-}
-
-
-/* hull f (all grains) or hull f_1 ... f_N (one per atom type) */
-int FixAbrasiveWear::parse_hull(int narg, char **arg, int iarg)
-{
-  std::vector<double> values;
-  const int at = args_.per_type("hull", "value", iarg + 1, atom->ntypes, values);
-  if (values.empty()) args_.fail("missing value after", "hull");
-  for (size_t k = 0; k < values.size(); k++)
-    if (values[k] <= 0.0 || values[k] > 1.0) args_.fail("hull must be in (0,1], got", arg[iarg + 1 + k]);
-  hull_fraction_ = values;
-  return at;
-}
-
-
 /* grain-grain contacts: the pair style's storage, asked for by the first wear fix that reads it */
 void FixAbrasiveWear::request_pair_storage()
 {
@@ -252,37 +87,7 @@ void FixAbrasiveWear::request_pair_storage()
   FixAbrasiveWear *other = NULL;
   for (int f = 0; f < modify->nfix && !other; f++)
     if (strcmp(modify->fix[f]->style, style) == 0) other = static_cast<FixAbrasiveWear *>(modify->fix[f]);
-  walk_.request_pair_storage(other && other->pair_on_ ? &other->walk_ : NULL);
-}
-
-void FixAbrasiveWear::declare_outputs()
-{
-  rad_mass_vary_flag = 1;   // ghosts must see the shrinking radius and mass
-  restart_global = 1;
-  scalar_flag = 1;
-  vector_flag = 1;
-  size_vector = V_FIXED + n_meshes_;
-  global_freq = 1;
-  extscalar = 0;
-  extvector = -1;           // masses and the contact count add up over grains; the rest do not
-  extlist = new int[size_vector];
-  const int extensive[V_FIXED] = {1, 0, 1, 1, 1, 0, 0};
-  for (int k = 0; k < size_vector; k++) extlist[k] = k < V_FIXED ? extensive[k] : 1;
-  vector_.assign(size_vector, 0.0);
-  removed_mesh_local_.assign(n_meshes_, 0.0);
-  dv_mesh_.assign(n_meshes_, (double *)NULL);
-  peratom_flag = 1;
-  size_peratom_cols = NOUT;
-  peratom_freq = 1;
-  nevery = every_;          // end_of_step only on the steps that remove material
-  // the loads' histograms: counts per bin and the frictional work, per cup and kind of contact
-  n_cups_ = cup_groups_.empty() ? 1 : (int)cup_groups_.size();
-  loads_ = new ContactLoads(LOADS0, SLOT0, n_meshes_, n_cups_);
-  array_flag = 1;
-  size_array_rows = loads_->array_rows();
-  size_array_cols = loads_->array_cols();
-  extarray = 0;
-  array_.assign(size_array_rows * size_array_cols, 0.0);
+  walk_.request_pair_storage(other && other->opt_.pair_on ? &other->walk_ : NULL);
 }
 
 /* ----------------------------------------------------------------------
@@ -309,23 +114,23 @@ void FixAbrasiveWear::init()
   fix_state_ = static_cast<FixPropertyAtom *>(
       modify->find_fix_property(state_id_, "property/atom", "vector", NSTATE, 0, style));
   array_atom = fix_state_->array_atom;
-  materials_.init(this, groupbit, shear_modulus_, law_, tau_, hull_fraction_, pair_on_);
+  materials_.init(this, groupbit, opt_.shear_modulus, opt_.law, opt_.tau, opt_.hull_fraction, opt_.pair_on);
   loads_->init(materials_.restitution(), update->dt);
   // with every N the walls need to store their contacts only on this fix's steps, unless
   // another fix abrasive/wear reads them too
   int n_wear_fixes = 0;
   for (int f = 0; f < modify->nfix; f++)
     if (strcmp(modify->fix[f]->style, style) == 0) n_wear_fixes++;
-  walk_.init_walls(every_ > 1 && n_wear_fixes == 1);
+  walk_.init_walls(opt_.every > 1 && n_wear_fixes == 1);
   // the pair style's storage, at an interval that serves every abrasive/wear fix and whoever
   // asked for it before them
-  walk_.init_pair(pair_on_, pair_on_ ? pair_every_needed() : 1);
-  check_concave_radii();
-  check_sampling();
+  walk_.init_pair(opt_.pair_on, opt_.pair_on ? pair_every_needed() : 1);
+  walk_.check_concave_radii(groupbit);
+  outputs_.check_sampling(materials_, walk_, opt_.every);
   cup_bits_.clear();
-  for (size_t c = 0; c < cup_groups_.size(); c++) {
-    const int g = group->find(cup_groups_[c].c_str());
-    if (g < 0) args_.fail("cup_groups: group no longer defined (at run start)", cup_groups_[c].c_str());
+  for (size_t c = 0; c < opt_.cup_groups.size(); c++) {
+    const int g = group->find(opt_.cup_groups[c].c_str());
+    if (g < 0) args_.fail("cup_groups: group no longer defined (at run start)", opt_.cup_groups[c].c_str());
     cup_bits_.push_back(group->bitmask[g]);
   }
 }
@@ -338,10 +143,8 @@ void FixAbrasiveWear::setup_pre_neighbor()
 
 void FixAbrasiveWear::pre_neighbor()
 {
-  if (materials_.kernel_modulus_fix() && pair_on_) materials_.kernel_modulus_fix()->do_forward_comm();
+  if (materials_.kernel_modulus_fix() && opt_.pair_on) materials_.kernel_modulus_fix()->do_forward_comm();
 }
-
-
 
 /* greatest common divisor of the intervals of all abrasive/wear fixes reading the pair style,
    and of the interval another consumer had asked for before them */
@@ -351,66 +154,9 @@ int FixAbrasiveWear::pair_every_needed()
   for (int f = 0; f < modify->nfix; f++) {
     if (strcmp(modify->fix[f]->style, style) != 0) continue;
     FixAbrasiveWear *w = static_cast<FixAbrasiveWear *>(modify->fix[f]);
-    if (w->pair_on_) every = gcd(every, w->every_);
+    if (w->opt_.pair_on) every = gcd(every, w->opt_.every);
   }
   return every > 0 ? every : 1;
-}
-
-/* a grain larger than a concave wall cannot touch it at one point: say so before running */
-void FixAbrasiveWear::check_concave_radii()
-{
-  for (size_t k = 0; k < walk_.meshes().size(); k++) {
-    if (walk_.meshes()[k].curvature >= 0.0) continue;
-    double rmax = 0.0;
-    for (int i = 0; i < atom->nlocal; i++)
-      if ((atom->mask[i] & groupbit) && atom->radius[i] > rmax) rmax = atom->radius[i];
-    double rmax_all = 0.0;
-    MPI_Allreduce(&rmax, &rmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
-    if (Abrasion::effective_radius(rmax_all, walk_.meshes()[k].curvature) <= 0.0) {
-      char msg[300];
-      snprintf(msg, sizeof(msg), "curvature of mesh %s: radius %g m is smaller than a grain (radius %g m)",
-               walk_.meshes()[k].mesh->id, -1.0 / walk_.meshes()[k].curvature, rmax_all);
-      error->fix_error(FLERR, this, msg);
-    }
-  }
-}
-
-/* the loads see an impact only if an update falls inside it: warn when the fix's interval is
-   above half the soft Hertz contact time of the smallest grain at 3 m/s, on a wall or on its
-   like (the shortest contacts of the run) */
-void FixAbrasiveWear::check_sampling()
-{
-  const int nlocal = atom->nlocal;
-  double r_local = 1e300, r = 0.0;
-  for (int i = 0; i < nlocal; i++)
-    if ((atom->mask[i] & groupbit) && atom->radius[i] < r_local) r_local = atom->radius[i];
-  MPI_Allreduce(&r_local, &r, 1, MPI_DOUBLE, MPI_MIN, world);
-  if (r == 1e300) return;                      // no grain yet
-  double mine[2] = {0.0, 0.0}, found[2] = {0.0, 0.0};   // the smallest grain's mass and type
-  for (int i = 0; i < nlocal && mine[0] == 0.0; i++)
-    if ((atom->mask[i] & groupbit) && atom->radius[i] == r) {
-      mine[0] = atom->rmass[i];
-      mine[1] = atom->type[i];
-    }
-  MPI_Allreduce(mine, found, 2, MPI_DOUBLE, MPI_MAX, world);
-  const double m = found[0];
-  const int itype = (int)found[1];
-  const double v = 3.0;
-  double t_c = loads_->contact_time(materials_.pair(itype, itype), 0.5 * m, 0.5 * r, materials_.soft_modulus(materials_.pair(itype, itype)), v);
-  for (size_t k = 0; k < walk_.meshes().size(); k++) {
-    const int pair = materials_.pair(itype, walk_.meshes()[k].wall_type);
-    const double t_wall = loads_->contact_time(pair, m, r, materials_.soft_modulus(pair), v);
-    if (t_wall < t_c) t_c = t_wall;
-  }
-  if (every_ * update->dt > 0.5 * t_c && !sampling_warned_) {
-    sampling_warned_ = true;                    // once: a deck's later runs need not repeat it
-    if (comm->me != 0) return;
-    char msg[300];
-    snprintf(msg, sizeof(msg), "fix abrasive/wear: every %d times dt %g s = %g s exceeds half the soft Hertz "
-             "contact time %g s of the smallest grain at 3 m/s: short impacts may be missed by the loads",
-             every_, update->dt, every_ * update->dt, t_c);
-    error->warning(FLERR, msg);
-  }
 }
 
 /* ---------------------------------------------------------------------- */
@@ -419,7 +165,7 @@ void FixAbrasiveWear::setup(int)
 {
   array_atom = fix_state_->array_atom;
   seen_grains(fix_state_->array_atom);
-  vector_step_ = -1;
+  outputs_.vector_changed();
   pair_done_ = false;
 }
 
@@ -432,7 +178,7 @@ void FixAbrasiveWear::pre_force(int)
   // LIGGGHTS grows per-atom arrays (this state too) when grains arrive or migrate, before
   // this point of the step; outputs read array_atom on any step, not only on the fix's
   array_atom = fix_state_->array_atom;
-  walk_.store_wall_contacts_for(update->ntimestep, every_);
+  walk_.store_wall_contacts_for(update->ntimestep, opt_.every);
 }
 
 /* ----------------------------------------------------------------------
@@ -444,7 +190,6 @@ void FixAbrasiveWear::post_run()
   walk_.hand_back();
 }
 
-
 /* ----------------------------------------------------------------------
    grain-grain contacts right after the forces: owned grains and ghosts then have velocities
    of the same half step (at end_of_step the ghosts would be half a step behind, and the slip
@@ -454,13 +199,13 @@ void FixAbrasiveWear::post_run()
 void FixAbrasiveWear::post_force(int)
 {
   pair_done_ = false;
-  if (update->ntimestep % every_ != 0) return;
+  if (update->ntimestep % opt_.every != 0) return;
   // grains inserted since the last update are first seen before their grain contacts are read
   // (only this fix changes radius and mass, at end_of_step: their initial state is the same)
   seen_grains(fix_state_->array_atom);
   grow_scratch();
   loads_->begin_update(update->get_cur_time());
-  if (walk_.reads_pairs()) abrade_on_grains(update->dt * every_, true);
+  if (walk_.reads_pairs()) abrade_on_grains(update->dt * opt_.every, true);
   pair_done_ = true;
 }
 
@@ -468,7 +213,7 @@ void FixAbrasiveWear::post_force(int)
 
 void FixAbrasiveWear::end_of_step()
 {
-  // called every 'every_' steps; a grain inserted in between is first seen here, before any
+  // called every 'every' steps; a grain inserted in between is first seen here, before any
   // removal (only this fix changes radius and mass), so its initial state is exact
   double **state = fix_state_->array_atom;
   array_atom = state;
@@ -477,14 +222,13 @@ void FixAbrasiveWear::end_of_step()
 
   if (!pair_done_) {                 // no post_force this step (e.g. the fix was just defined)
     grow_scratch();
-    if (walk_.reads_pairs()) abrade_on_grains(update->dt * every_, false);
+    if (walk_.reads_pairs()) abrade_on_grains(update->dt * opt_.every, false);
   }
-  abrade_on_walls(update->dt * every_);
+  abrade_on_walls(update->dt * opt_.every);
   loads_->close(state, atom->nlocal, atom->mask, groupbit, atom->tag, cup_bits_, update->ntimestep);
   shrink_grains(state);
   pair_done_ = false;
-  vector_step_ = -1;
-  array_step_ = -1;
+  outputs_.changed();
 }
 
 /* scratch for this update, zeroed; grown (outside the contact loops) when grains arrived */
@@ -503,7 +247,7 @@ void FixAbrasiveWear::grow_scratch()
   for (size_t k = 0; k < dv_mesh_.size(); k++)
     for (int i = 0; i < nlocal; i++) dv_mesh_[k][i] = 0.0;
   for (int i = 0; i < nlocal; i++) dv_pair_[i] = 0.0;
-  sliding_local_ = tau_sum_local_ = 0.0;
+  outputs_.sliding_local = outputs_.tau_sum_local = 0.0;
 }
 
 /* ----------------------------------------------------------------------
@@ -538,10 +282,10 @@ inline void FixAbrasiveWear::abrade_contact(double *dv, int itype, double fn, do
                                             double c_sum, double r1, double r_eff, double slip)
 {
   double a = 0.0;
-  *dv += Abrasion::volume_removed(materials_.law(itype), fn, c_own, c_sum, r1, r_eff, slip, every_,
-                                  every_ * update->dt, &a);
-  sliding_local_ += 1.0;
-  if (a > 0.0) tau_sum_local_ += ft / (Abrasion::PI * a * a);
+  *dv += Abrasion::volume_removed(materials_.law(itype), fn, c_own, c_sum, r1, r_eff, slip, opt_.every,
+                                  opt_.every * update->dt, &a);
+  outputs_.sliding_local += 1.0;
+  if (a > 0.0) outputs_.tau_sum_local += ft / (Abrasion::PI * a * a);
 }
 
 /* the cup of a grain: its first cup group, -1 for none; 0 when there are no cup groups */
@@ -549,8 +293,6 @@ inline int FixAbrasiveWear::cup_of(int mask_i) const
 {
   return GrainState::cup_of(cup_bits_, mask_i);
 }
-
-
 
 /* ----------------------------------------------------------------------
    grain-wall contacts (walk_.walls): each sliding contact wears the grain by the law; every
@@ -690,7 +432,7 @@ void FixAbrasiveWear::shrink_grains(double **state)
   const int *mask = atom->mask;
   double *radius = atom->radius;
   double *rmass = atom->rmass;
-  const double min_mass_fraction = min_radius_ * min_radius_ * min_radius_;
+  const double min_mass_fraction = opt_.min_radius * opt_.min_radius * opt_.min_radius;
   const int nmesh = (int)dv_mesh_.size();
 
   for (int i = 0; i < nlocal; i++) {
@@ -702,14 +444,14 @@ void FixAbrasiveWear::shrink_grains(double **state)
     double *s = state[i];
     const double r0 = s[RADIUS0], m0 = s[MASS0];
     const double density = m0 / (4.0 / 3.0 * Abrasion::PI * r0 * r0 * r0);
-    const double wanted = scale_ * density * dv;
+    const double wanted = opt_.scale * density * dv;
     s[DEMAND] += density * dv / m0;   // asked for, whether or not the hull rule grants it
-    const double dm = Abrasion::mass_removed(wanted, endosperm_, rmass[i], min_mass_fraction * m0, &s[HULL_LEFT]);
+    const double dm = Abrasion::mass_removed(wanted, opt_.endosperm, rmass[i], min_mass_fraction * m0, &s[HULL_LEFT]);
     if (dm <= 0.0) continue;
     s[REMOVED] += dm;
     s[REMOVED_PAIR] += dm * dv_pair_[i] / dv;
     s[PCT_REMOVED] = 100.0 * s[REMOVED] / m0;
-    for (int k = 0; k < nmesh; k++) removed_mesh_local_[k] += dm * dv_mesh_[k][i] / dv;
+    for (int k = 0; k < nmesh; k++) outputs_.removed_mesh_local[k] += dm * dv_mesh_[k][i] / dv;
     rmass[i] -= dm;
     radius[i] = r0 * cbrt(rmass[i] / m0);
   }
@@ -734,122 +476,38 @@ void FixAbrasiveWear::fracture(int i, double fraction)
   s[HULL_LEFT] *= fraction;
 }
 
-/* ---------------------------------------------------------------------- */
-
-void FixAbrasiveWear::reduce_vector()
-{
-  if (vector_step_ == update->ntimestep) return;
-  double **state = fix_state_->array_atom;
-  const int nlocal = atom->nlocal;
-  const int *mask = atom->mask;
-  // the sums over grains and processes, then the removal on each mesh
-  enum { S_REMOVED, S_MASS0, S_PAIR, S_SLIDING, S_TAU, S_GRAINS, S_NO_HULL, S_FIXED };
-  const int n = S_FIXED + n_meshes_;
-  std::vector<double> local(n, 0.0), all(n, 0.0);
-  local[S_SLIDING] = sliding_local_;
-  local[S_TAU] = tau_sum_local_;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit) || state[i][RADIUS0] <= 0.0) continue;
-    local[S_REMOVED] += state[i][REMOVED];
-    local[S_MASS0] += state[i][MASS0];
-    local[S_PAIR] += state[i][REMOVED_PAIR];
-    local[S_GRAINS] += 1.0;
-    if (state[i][HULL_LEFT] <= 0.0) local[S_NO_HULL] += 1.0;
-  }
-  for (int k = 0; k < n_meshes_; k++) local[S_FIXED + k] = removed_mesh_local_[k];
-  MPI_Allreduce(&local[0], &all[0], n, MPI_DOUBLE, MPI_SUM, world);
-  vector_[V_REMOVED] = all[S_REMOVED];
-  vector_[V_PCT] = all[S_MASS0] > 0.0 ? 100.0 * all[S_REMOVED] / all[S_MASS0] : 0.0;
-  vector_[V_WALLS] = all[S_REMOVED] - all[S_PAIR];
-  vector_[V_PAIR] = all[S_PAIR];
-  vector_[V_SLIDING] = all[S_SLIDING];
-  vector_[V_TAU] = all[S_SLIDING] > 0.0 ? all[S_TAU] / all[S_SLIDING] : 0.0;
-  vector_[V_NO_HULL] = all[S_GRAINS] > 0.0 ? 100.0 * all[S_NO_HULL] / all[S_GRAINS] : 0.0;
-  for (int k = 0; k < n_meshes_; k++) vector_[V_FIXED + k] = all[S_FIXED + k];
-  vector_step_ = update->ntimestep;
-}
-
-/* the loads' histograms summed over processes, with the bins' lower edges */
-void FixAbrasiveWear::reduce_array()
-{
-  if (array_step_ == update->ntimestep) return;
-  loads_->reduce_array(world, &array_[0]);
-  array_step_ = update->ntimestep;
-}
-
-double FixAbrasiveWear::compute_array(int i, int j)
-{
-  reduce_array();
-  return array_[i * size_array_cols + j];
-}
+/* ----------------------------------------------------------------------
+   the global outputs (wear_outputs.h), reduced when asked for
+------------------------------------------------------------------------- */
 
 double FixAbrasiveWear::compute_scalar()
 {
-  reduce_vector();
-  return vector_[V_PCT];
+  return outputs_.vector(WearOutputs::V_PCT, fix_state_->array_atom);
 }
 
 double FixAbrasiveWear::compute_vector(int n)
 {
-  reduce_vector();
-  return vector_[n];
+  return outputs_.vector(n, fix_state_->array_atom);
+}
+
+double FixAbrasiveWear::compute_array(int i, int j)
+{
+  return outputs_.array(i, j);
 }
 
 /* ----------------------------------------------------------------------
-   restart: the grains' state is in the property/atom; the global record keeps the settings
-   and the removal per mesh so far. Here we also mend a LIGGGHTS 3.8.0 bug: the contact
-   storages report a per-atom restart size from a stale count of partners (maxtouch_,
-   refreshed only at exchange), so read_restart overruns atom->extra. Their pre_exchange()
-   recounts it; Modify writes the global records before the per-atom sizes.
+   restart: the grains' state is in the property/atom; the global record (wear_outputs.h)
+   keeps the settings and the removal per mesh and the loads so far. Before it is written the
+   walk mends the contact storages' per-atom restart sizes (a LIGGGHTS 3.8.0 bug, contact_walk.h)
 ------------------------------------------------------------------------- */
-
 
 void FixAbrasiveWear::write_restart(FILE *fp)
 {
   walk_.mend_restart_sizes();
-  std::vector<double> mesh_all(n_meshes_ > 0 ? n_meshes_ : 1, 0.0);
-  if (n_meshes_ > 0)
-    MPI_Allreduce(&removed_mesh_local_[0], &mesh_all[0], n_meshes_, MPI_DOUBLE, MPI_SUM, world);
-  std::vector<double> &hist_local = loads_->histograms();
-  std::vector<double> hist_all(hist_local.size(), 0.0);
-  MPI_Allreduce(&hist_local[0], &hist_all[0], (int)hist_all.size(), MPI_DOUBLE, MPI_SUM, world);
-  if (comm->me == 0) {
-    std::vector<double> list(6 + n_meshes_ + hist_all.size());
-    list[0] = RESTART_VERSION;
-    list[1] = (double)law_.model;
-    list[2] = (double)law_.per;
-    list[3] = scale_;
-    list[4] = (double)n_meshes_;
-    list[5] = (double)n_cups_;
-    for (int k = 0; k < n_meshes_; k++) list[6 + k] = mesh_all[k];
-    for (size_t b = 0; b < hist_all.size(); b++) list[6 + n_meshes_ + b] = hist_all[b];
-    int size = (int)list.size() * sizeof(double);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(&list[0], sizeof(double), list.size(), fp);
-  }
+  outputs_.write_restart(fp, opt_.law, opt_.scale);
 }
 
 void FixAbrasiveWear::restart(char *buf)
 {
-  double *list = (double *)buf;
-  if (list[0] != RESTART_VERSION)
-    error->fix_error(FLERR, this, "restart file was written by another version of fix abrasive/wear");
-  if ((int)list[1] != (int)law_.model || (int)list[2] != (int)law_.per || list[3] != scale_)
-    error->warning(FLERR, "fix abrasive/wear: model, per or scale differ from the restart file; removal goes on with the new settings");
-  if ((int)list[4] != n_meshes_) {
-    error->warning(FLERR, "fix abrasive/wear: the walls have another number of meshes than in the restart file; the removal per mesh starts from 0");
-    return;
-  }
-  // the totals so far, held by one process (they are sums over processes)
-  for (int k = 0; k < n_meshes_; k++) removed_mesh_local_[k] = comm->me == 0 ? list[6 + k] : 0.0;
-  if ((int)list[5] != n_cups_) {
-    error->warning(FLERR, "fix abrasive/wear: another number of cups than in the restart file; the loads' histograms start from 0");
-    return;
-  }
-  std::vector<double> &hist_local = loads_->histograms();
-  for (size_t b = 0; b < hist_local.size(); b++)
-    hist_local[b] = comm->me == 0 ? list[6 + n_meshes_ + b] : 0.0;
+  outputs_.restart(buf, opt_.law, opt_.scale);
 }
-
-/* ---------------------------------------------------------------------- */
-

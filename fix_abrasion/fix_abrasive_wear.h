@@ -21,6 +21,8 @@ FixStyle(abrasive/wear,FixAbrasiveWear)
 #include "fix_args.h"
 #include "contact_walk.h"
 #include "wear_materials.h"
+#include "wear_options.h"
+#include "wear_outputs.h"
 
 namespace LAMMPS_NS {
 
@@ -62,31 +64,9 @@ class FixAbrasiveWear : public Fix {
   // the contacts of the walls and of the grains, as LIGGGHTS stored them
   ContactWalk walk_;
 
-  // columns of the per-grain state kept in a fix property/atom (survives migration and restart);
-  // the first NOUT are the fix's per-atom output. DEMAND: the removal the wear law asked for
-  // so far, before the hull rule and the scale, as a fraction of the initial mass. From LOADS0
-  // the grain's loads, from SLOT0 its open loadings (contact_loads.h; doc page, "The loads")
-  enum { REMOVED = 0, RADIUS0 = 1, HULL_LEFT = 2, PCT_REMOVED = 3, DEMAND = 4, LOADS0 = 5,
-         NOUT = LOADS0 + ContactLoads::NOUT, MASS0 = NOUT, REMOVED_PAIR = NOUT + 1, SLOT0 = NOUT + 2,
-         NSTATE = SLOT0 + ContactLoads::NSLOT_COLS };
-
-  // the global vector: seven fixed entries, then the mass removed on each mesh of the walls
-  enum { V_REMOVED = 0, V_PCT = 1, V_WALLS = 2, V_PAIR = 3, V_SLIDING = 4, V_TAU = 5,
-         V_NO_HULL = 6, V_FIXED = 7 };
-
-  // settings from the command line
-  std::vector<double> shear_modulus_;        // per atom type, index type-1 (Pa); empty = material
-  std::vector<double> hull_fraction_;        // one value for all types, or one per type
-  Abrasion::Law law_;
-  std::vector<double> tau_;                  // per time: one TAU for all types, or one per type
-  bool pair_on_;
-  double endosperm_;
-  double scale_;
-  double min_radius_;
-  int every_;
+  // the settings of the command line
+  WearOptions opt_;
   int n_meshes_;                             // meshes of the walls at definition
-  std::vector<std::string> cup_groups_;      // the groups of keyword cup_groups (a grain's cup), in order
-
   std::vector<int> cup_bits_;                // the cup groups' bitmasks, index cup
 
   class FixPropertyAtom *fix_state_;
@@ -100,30 +80,13 @@ class FixAbrasiveWear : public Fix {
   int nmax_scratch_;
   bool pair_done_;                           // grain contacts of this step already read
 
-  // diagnostics of the last update (local), removal per mesh so far (local), global vector
-  double sliding_local_, tau_sum_local_;
-  std::vector<double> removed_mesh_local_;
-  std::vector<double> vector_;
-  bigint vector_step_;
-
-  // the loads (histograms local until reduced into array_)
-  int n_cups_;                               // blocks of the histograms: the cup groups, or 1
+  // the loads (histograms local until reduced into the global array)
   ContactLoads *loads_;
-  std::vector<double> array_;
-  bigint array_step_;
-  bool sampling_warned_;                     // the warning of check_sampling() given
+  // the per-atom, global and restart outputs, and this process's sums behind them
+  WearOutputs outputs_;
 
-  // construction, in the order of the command line
-  int parse_shear_modulus(int narg, char **arg, int iarg);
-  void parse_keywords(int narg, char **arg, int iarg);
-  int parse_per_time(int narg, char **arg, int iarg);
-  int parse_hull(int narg, char **arg, int iarg);
   void request_pair_storage();
-  void declare_outputs();
-
-  // init, step by step
-  void check_concave_radii();
-  void check_sampling();
+  int pair_every_needed();
 
   void seen_grains(double **state);
   void grow_scratch();
@@ -136,9 +99,6 @@ class FixAbrasiveWear : public Fix {
                              double r1, double r_eff, double slip);
   inline int cup_of(int mask_i) const;
   void shrink_grains(double **state);
-  void reduce_array();
-  int pair_every_needed();
-  void reduce_vector();
 };
 
 }

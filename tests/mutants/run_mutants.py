@@ -21,7 +21,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 FIX_DIR = ROOT / "fix_abrasion"
-SOURCES = ("fix_abrasive_wear.cpp", "contact_loads.cpp", "fix_kernel_breakage.cpp", "require.cpp", "fix_args.cpp", "wear_materials.cpp", "contact_walk.cpp", "liggghts_abrasion.cpp")
+SOURCES = ("fix_abrasive_wear.cpp", "contact_loads.cpp", "fix_kernel_breakage.cpp", "require.cpp", "fix_args.cpp", "wear_materials.cpp", "contact_walk.cpp", "wear_options.cpp", "wear_outputs.cpp", "liggghts_abrasion.cpp")
 
 
 class MutantError(Exception):

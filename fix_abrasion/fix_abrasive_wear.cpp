@@ -17,7 +17,6 @@
 #include "error.h"
 #include "fix_property_atom.h"
 #include "grain_state.h"
-#include "group.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
@@ -127,12 +126,7 @@ void FixAbrasiveWear::init()
   walk_.init_pair(opt_.pair_on, opt_.pair_on ? pair_every_needed() : 1);
   walk_.check_concave_radii(groupbit);
   outputs_.check_sampling(materials_, walk_, opt_.every);
-  cup_bits_.clear();
-  for (size_t c = 0; c < opt_.cup_groups.size(); c++) {
-    const int g = group->find(opt_.cup_groups[c].c_str());
-    if (g < 0) args_.fail("cup_groups: group no longer defined (at run start)", opt_.cup_groups[c].c_str());
-    cup_bits_.push_back(group->bitmask[g]);
-  }
+  args_.group_bits("cup_groups", group, opt_.cup_groups, cup_bits_);
 }
 
 /* the partners' moduli on the ghosts, after each re-neighbouring has made the ghosts anew */

@@ -84,3 +84,17 @@ int FixArgs::groups(const char *keyword, int at, Group *group, std::vector<std::
   if (ids.empty()) fail("no group ID after", keyword);
   return at;
 }
+
+void FixArgs::group_bits(const char *keyword, Group *group, const std::vector<std::string> &ids,
+                         std::vector<int> &bits) const
+{
+  bits.clear();
+  for (size_t c = 0; c < ids.size(); c++) {
+    const int g = group->find(ids[c].c_str());
+    if (g < 0) {
+      std::string what = std::string(keyword) + ": group no longer defined (at run start)";
+      fail(what.c_str(), ids[c].c_str());
+    }
+    bits.push_back(group->bitmask[g]);
+  }
+}

@@ -34,6 +34,9 @@ class FixArgs {
   int per_type(const char *keyword, const char *what, int at, int ntypes, std::vector<double> &values) const;
   // group IDs from `at` up to the next keyword (at least one, each defined); the next index
   int groups(const char *keyword, int at, class Group *group, std::vector<std::string> &ids) const;
+  // at run start: the bitmasks of those groups, in order (a deck may have deleted one)
+  void group_bits(const char *keyword, class Group *group, const std::vector<std::string> &ids,
+                  std::vector<int> &bits) const;
 
  private:
   class Error *error_;

@@ -284,12 +284,7 @@ void FixKernelBreakage::init()
   for (int f = 0; f < modify->nfix; f++)
     if (strcmp(modify->fix[f]->style, style) == 0) n_self++;
   if (n_self != 1) error->fix_error(FLERR, this, "only one fix kernel/breakage may be defined");
-  cup_bits_.clear();
-  for (size_t c = 0; c < cup_groups_.size(); c++) {
-    const int g = group->find(cup_groups_[c].c_str());
-    if (g < 0) args_.fail("cup_groups: group no longer defined (at run start)", cup_groups_[c].c_str());
-    cup_bits_.push_back(group->bitmask[g]);
-  }
+  args_.group_bits("cup_groups", group, cup_groups_, cup_bits_);
 }
 
 void FixKernelBreakage::setup(int)

@@ -76,6 +76,15 @@ def test_bad_fix_line_is_refused(run_deck, line, word):
     assert "Signal" not in text and "Segmentation" not in text
 
 
+def test_a_cup_group_deleted_before_the_run_is_refused_by_name(run_deck):
+    # the cups' bitmasks are taken at each run's start: a group gone by then is named
+    run = run_deck(BASE + "group cup_a type 1\n" + GOOD + " cup_groups cup_a\ngroup cup_a delete\nrun 10\n",
+                   expect_ok=False)
+    assert run.returncode != 0
+    error = [l for l in (run.log + run.output).splitlines() if "ERROR" in l][0]
+    assert "abrasive/wear" in error and "no longer defined" in error and "'cup_a'" in error, error
+
+
 def test_wall_without_stored_contacts_is_refused(run_deck):
     run = run_deck(base(store="") + GOOD + "\nrun 10\n", expect_ok=False)
     assert run.returncode != 0

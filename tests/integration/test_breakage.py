@@ -488,6 +488,15 @@ def test_bad_input_is_refused_with_the_keyword_named(run_deck, args, named):
     assert "kernel/breakage" in error and named in error, error
 
 
+def test_a_cup_group_deleted_before_the_run_is_refused_by_name(run_deck):
+    deck = (HEADER + BOX + materials(1.0, 1e-6) + disk(0.0) + "group cup_a type 1\n"
+            + "fix wear all abrasive/wear wall walls scale 0\n"
+            + breakage_fix(242, extra=" cup_groups cup_a") + "group cup_a delete\nrun 0\n")
+    run = run_deck(deck, expect_ok=False)
+    error = next(line for line in (run.output + run.log).splitlines() if "ERROR" in line)
+    assert "kernel/breakage" in error and "no longer defined" in error and "'cup_a'" in error, error
+
+
 def test_without_fix_abrasive_wear_the_breakage_fix_is_refused(run_deck):
     deck = HEADER + BOX + materials(1.0, 1e-6) + disk(0.0) + breakage_fix(242) + "run 0\n"
     run = run_deck(deck, expect_ok=False)

@@ -74,7 +74,7 @@ def test_the_first_lines_of_predicts_answer_hold_the_answers(tmp_path, capsys):
     out = tmp_path / "p"
     shutil.copytree(RUN_SMALL, out / "seed1")
     assert cli.main(["predict", "sorghum", "--reuse", "--out", str(out), "--seeds", "1",
-                     "--time", "240", "--lab-ahi", "30+-2"]) == 0
+                     "--time", "240", "--lab-ahi", "30+-2", "--full-dem"]) == 0
     head = (out / "answer.txt").read_text().splitlines()[:25]
     text = "\n".join(head)
     rem = Run(RUN_SMALL).removal()

@@ -238,7 +238,7 @@ def _dry_run(out, capsys, *args):
 def test_dry_run_says_what_it_would_run(tmp_path, capsys):
     out = tmp_path / "p"
     text, runs = _dry_run(out, capsys, "millet", "--rpm", "1000", "--target", "3", "--seeds",
-                          "2", "--speedup", "16")
+                          "2", "--speedup", "16", "--full-dem")
     assert "FLAG: disk speed 1000 rpm: outside the checked 1500 rpm" in text
     assert len(runs) == 2 and all("-var cup6 millet" in l and "-var rpm 1000" in l and
                                   "-var retention 18.75 -var wear_speedup 16" in l for l in runs)
@@ -253,7 +253,8 @@ def test_dry_run_says_what_it_would_run(tmp_path, capsys):
 def test_a_tiny_run_answers(tmp_path, capsys):
     """A few hundredths of a second at np 1: a time, or plainly not reached."""
     out = tmp_path / "tiny"
-    rc = cli.main(["predict", "sorghum", "--target", "0.05", "--time", "0.08", "--seeds", "1",
+    rc = cli.main(["predict", "sorghum", "--full-dem", "--target", "0.05", "--time", "0.08",
+                   "--seeds", "1",
                    "--out", str(out), "-var", "grains", "15", "-var", "min_consolidation",
                    "0.05", "-var", "max_consolidation", "0.1"])
     assert rc == 0
@@ -293,6 +294,7 @@ def test_a_grain_of_a_deck_of_ones_own_predicts_with_that_deck(tmp_path, capsys)
     assert "grain 'hardgrain': there is no preset grains/hardgrain.in" in capsys.readouterr().err
     rc = cli.main(["predict", "hardgrain", "--deck", str(mine / "in.tadd"), "--cups", "1",
                    "--target", "0.05", "--time", "0.08", "--seeds", "1", "--out", str(out),
+                   "--full-dem",
                    "-var", "grains", "15", "-var", "min_consolidation", "0.05",
                    "-var", "max_consolidation", "0.1"])
     text = capsys.readouterr()
@@ -310,7 +312,7 @@ def test_dry_run_estimates_the_wall_time_from_the_kernels_and_steps(tmp_path, ca
     from tadd_post.commands import predict as command
     out = tmp_path / "p"
     text, runs = _dry_run(out, capsys, "sorghum", "--cups", "2", "--seeds", "3", "--time", "40",
-                          "--speedup", "4")
+                          "--speedup", "4", "--full-dem")
     assert len(runs) == 3 and all("-var cup2 sorghum" in l and "-var cup3 empty" in l
                                   and "-var cup6 empty" in l for l in runs)
     assert "would then answer from 6 samples" in text

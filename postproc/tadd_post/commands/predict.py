@@ -66,20 +66,31 @@ def get_parser() -> argparse.ArgumentParser:
     p.add_argument("--target", type=target_removal, default=answers.DEFAULT_TARGET_PCT,
                    metavar="PCT", help="the %% removed to reach (default "
                    f"{answers.DEFAULT_TARGET_PCT:g}: the experiment's weighed sorghum at 240 s)")
+    lo_w, hi_w = predict.WINDOW_RANGE_S
+    p.add_argument("--window", type=_number("a window > 0 s", 0.0), metavar="S",
+                   default=None,
+                   help=f"the kernel-state model's window: S s of unaccelerated dehulling, "
+                        f"{lo_w:g} to {hi_w:g} (what its validation checked; default "
+                        f"{predict.DEFAULT_WINDOW_S:g}), carried to the target by the model")
+    p.add_argument("--full-dem", action="store_true",
+                   help="simulate the whole --time by the DEM (accelerated by --speedup) "
+                        "instead of a window and the kernel-state model; what predict does "
+                        "where the model was not validated (disk speed, breakage, other -var)")
     p.add_argument("--time", type=_number("an experiment time > 0 s", 0.0), metavar="S",
-                   default=predict.DEFAULT_TIME_S,
-                   help=f"seconds of the experiment to simulate (default "
+                   default=None,
+                   help=f"with --full-dem: seconds of the experiment to simulate (default "
                         f"{predict.DEFAULT_TIME_S:g}: make validate's longest series, 240 s, "
                         "and a quarter more)")
-    p.add_argument("--seeds", type=_seeds, default=predict.DEFAULT_SEEDS, metavar="N",
+    p.add_argument("--seeds", type=_seeds, default=None, metavar="N",
                    help=f"replicate seeds 1..N, each filling every cup (default "
-                        f"{predict.DEFAULT_SEEDS})")
+                        f"{predict.DEFAULT_SEEDS} with --full-dem, {MODEL_SEEDS} for the "
+                        "window: its bootstrap term says what one seed's cups leave)")
     lo, hi = predict.ACCELERATION_STUDY[0][0], predict.ACCELERATION_STUDY[-1][0]
     p.add_argument("--speedup", type=_number(f"a wear_speedup from {lo:g} to {hi:g} (the "
                                              "acceleration study's range)", lo, hi,
                                              low_open=False),
-                   default=predict.DEFAULT_SPEEDUP, metavar="S",
-                   help=f"wear acceleration, {lo:g} to {hi:g} (default "
+                   default=None, metavar="S",
+                   help=f"with --full-dem: wear acceleration, {lo:g} to {hi:g} (default "
                         f"{predict.DEFAULT_SPEEDUP:g}, make validate's; its error enters the "
                         "answer)")
     p.add_argument("-var", "--var", nargs=2, action="append", default=[],
@@ -124,6 +135,10 @@ def _cups(text: str) -> int:
     if n < 1:
         raise argparse.ArgumentTypeError(f"at least 1 cup, got {n}")
     return n
+
+
+#: the window's replicate seeds by default: one fills every cup (6 samples)
+MODEL_SEEDS = 1
 
 
 #: two runs timed, np 1: (kernels, dehulling steps, wall s of the dehulling loop, wall s of
@@ -209,10 +224,20 @@ def _body(args: argparse.Namespace) -> int:
     extra = frontend.parse_assignments(args.pairs, [])
     predict.check_extra(extra)
     rpm = args.rpm if args.rpm is not None else float(deck.defaults(args.deck)["rpm"])
-    q = predict.Question(grain=args.grain, rpm=rpm, target_pct=args.target, time_s=args.time,
-                         seeds=args.seeds, speedup=args.speedup, extra=extra)
+    model = _model_options(args)
+    q = predict.Question(grain=args.grain, rpm=rpm, target_pct=args.target,
+                         time_s=args.time if args.time is not None else predict.DEFAULT_TIME_S,
+                         seeds=args.seeds or (MODEL_SEEDS if model else predict.DEFAULT_SEEDS),
+                         speedup=args.speedup if args.speedup is not None
+                         else predict.DEFAULT_SPEEDUP, extra=extra)
     acc = predict.acceleration_error(q.speedup)
     cov = validation.covered(experiments.load_any(args.experiments), args.deck)
+    why_not = predict.model_refusal(q, cov, predict.breakage_on(q)) if model else None
+    if why_not and args.window is not None:
+        raise predict.PredictError(f"--window {args.window:g}: {why_not}; give --full-dem")
+    window = None if (not model or why_not) else \
+        predict.check_window(args.window if args.window is not None
+                             else predict.DEFAULT_WINDOW_S)
     lab = predict.parse_lab_ahi(args.lab_ahi) if args.lab_ahi else \
         (predict.preset_lab_ahi(q.grain, args.deck), None)
     lab_rel, lab_why = predict.lab_ahi_rel_u(q.grain, lab[0], lab[1], args.deck)
@@ -229,10 +254,18 @@ def _body(args: argparse.Namespace) -> int:
     print(f"predict: {q.grain} at {q.rpm:g} rpm, time to {q.target_pct:g} % removed")
     if cups < mill:
         print(f"  cups {cups + 1}-{mill} empty (--cups {cups})")
-    print(f"  {q.seeds} seed(s) x {cups} cups of {q.grain}, {q.time_s:g} s of the experiment as "
-          f"{q.retention:.4g} s simulated at wear_speedup {q.speedup:g} (error {100 * acc:.2g} % "
-          f"of the removal, {predict.ACCELERATION_SOURCE}), the calibration of "
-          f"{Path(CALIBRATION).name}, np {args.np}: {out}")
+    if why_not:
+        print(f"  the full DEM answers, not the kernel-state model: {why_not}")
+    if window is None:
+        print(f"  {q.seeds} seed(s) x {cups} cups of {q.grain}, {q.time_s:g} s of the "
+              f"experiment as {q.retention:.4g} s simulated at wear_speedup {q.speedup:g} "
+              f"(error {100 * acc:.2g} % of the removal, {predict.ACCELERATION_SOURCE}), the "
+              f"calibration of {Path(CALIBRATION).name}, np {args.np}: {out}")
+    else:
+        print(f"  {q.seeds} seed(s) x {cups} cups of {q.grain}, a window of {window:g} s of "
+              f"dehulling unaccelerated, grain dumps every {predict.WINDOW_DUMP_S:g} s, carried "
+              f"to the target by the kernel-state model (docs/kernel_state.md), the calibration "
+              f"of {Path(CALIBRATION).name}, np {args.np}: {out}")
     lo_k, hi_k = predict.validated_kernels(cov, args.deck)
     print(f"  validation covers {cov.rpm[0]:g} rpm, a modulus of rigidity of "
           f"{cov.shear_modulus_pa[0] / 1e6:g}-{cov.shear_modulus_pa[1] / 1e6:g} MPa, "
@@ -253,7 +286,8 @@ def _body(args: argparse.Namespace) -> int:
         if args.reuse and _finished(run_dir):
             print(f"seed {seed}: reusing {run_dir}")
         else:
-            variables = predict.run_variables(q, seed, cups)
+            variables = predict.run_variables(q, seed, cups) if window is None else \
+                predict.window_variables(q, seed, cups, window)
             variables.update({f"cup{k}": deck.EMPTY for k in range(cups + 1, mill + 1)})
             rc, _ = frontend.run(variables, out=run_dir, np=args.np,
                                  mpirun=args.mpirun, deck_path=args.deck, dry_run=args.dry_run,
@@ -267,9 +301,13 @@ def _body(args: argparse.Namespace) -> int:
         print(f"would then answer from {q.seeds * cups} samples: the time to {q.target_pct:g} % "
               f"and to {answers.AHI_PCT:g} % (the AHI), and write {Path(out) / 'answer.txt'}, "
               "curve.csv, answers.csv, removal_vs_time.png")
-        print(wall_line(q, cups, predict.kernels_per_cup(q, args.deck), args.np,
+        asked = q if window is None else predict.Question(
+            q.grain, q.rpm, q.target_pct, window, q.seeds, 1.0, dict(q.extra))
+        print(wall_line(asked, cups, predict.kernels_per_cup(q, args.deck), args.np,
                         args.deck))
         return 0
+    if window is not None:
+        return _answer_window(args, q, runs, cups, cov, window, out, lab, lab_rel, warnings)
     from ..calibrate.own import run_modulus
     from ..uncertainty.coverage import committed_discrepancy
     cal, disc = committed_discrepancy(calibration=CALIBRATION)
@@ -317,6 +355,70 @@ def _body(args: argparse.Namespace) -> int:
     curve = analysis.replicate_stats(removal).rename(columns={"n_cups": "n_samples"})
     curve.to_csv(Path(out) / "curve.csv", index=False)
     predict.answer_table(q, found).to_csv(Path(out) / "answers.csv", index=False)
+    png = predict.plot_curve(removal, q, found, Path(out) / "removal_vs_time.png")
+    (Path(out) / "answer.txt").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    print(f"wrote {Path(out) / 'answer.txt'}, curve.csv, answers.csv, {png.name}")
+    return 0
+
+
+
+
+def _model_options(args: argparse.Namespace) -> bool:
+    """True for the window and the kernel-state model; --time and --speedup belong to the
+    full DEM."""
+    if args.full_dem:
+        if args.window is not None:
+            raise predict.PredictError(f"--window {args.window:g}: not with --full-dem, which "
+                                       "simulates the whole --time")
+        return False
+    for opt, v in (("--time", args.time), ("--speedup", args.speedup)):
+        if v is not None:
+            raise predict.PredictError(
+                f"{opt} {v:g}: the kernel-state model runs an unaccelerated window of --window "
+                f"s and carries it to the target; {opt} sets the run of --full-dem")
+    return True
+
+
+def _answer_window(args, q, runs, cups, cov, window, out, lab, lab_rel, warnings) -> int:
+    """The answers from the window runs and the kernel-state model (predict.kernel_model)."""
+    from ..calibrate.own import run_modulus
+    from ..uncertainty.coverage import committed_discrepancy
+    cal, disc = committed_discrepancy(calibration=CALIBRATION)
+    settings = predict.sample_settings(runs, q.grain, args.deck)
+    modulus = run_modulus(runs[0], q.grain)
+    wm = predict.WindowModel(runs, q.grain, window)
+
+    def ask(target, t_answer=None):
+        fl = predict.question_flags(q, cov, modulus, settings["kernels_per_cup"], t_answer)
+        return wm.answer(target, cal, disc, fl, lab_rel)
+    first = ask(q.target_pct)
+    if first.reached:
+        first = ask(q.target_pct, first.t_s)
+    ahi = ask(answers.AHI_PCT)
+    found = [(f"time to {q.target_pct:g} %", first), ("AHI", ahi)]
+    lines = [f"{q.grain} at {q.rpm:g} rpm ({q.seeds} seed(s) x {cups} cups; {Path(out)})",
+             f"answered by: {wm.source_line(first)}"]
+    lines += [f"EXTRAPOLATION: {w}" for w in warnings]
+    lines += ["", "Each answer with the terms of its interval:"]
+    lines += predict.answer_lines(q, first, None, 1.0, None)
+    lines.append(f"  {wm.dehulled_line(first)}")
+    ahi_lines = predict.answer_lines(q, ahi, None, 1.0, None)
+    ahi_lines[0] = ahi_lines[0].replace(f"time to {answers.AHI_PCT:g} % removed",
+                                        f"AHI (time to {answers.AHI_PCT:g} %) of the model")
+    lines += ahi_lines
+    if lab[0] is not None:
+        lines.append("  " + predict.lab_ahi_line(ahi, lab[0], lab[1], lab_rel is not None)
+                     .strip())
+    lines.append(f"  modulus of rigidity used: {modulus / 1e6:g} MPa (the runs')")
+    lines += predict.settings_line(settings, predict.lab_ahi(q.grain, args.deck))
+    removal = wm.removal()
+    curve = analysis.replicate_stats(removal).rename(columns={"n_cups": "n_samples"})
+    sampling = wm.sampling()[["t_s", "se_removed", "pct_dehulled", "se_dehulled"]]
+    curve = curve.merge(sampling, on="t_s", how="left")
+    curve.to_csv(Path(out) / "curve.csv", index=False)
+    table = predict.answer_table(q, found).assign(source="kernel-state model", window_s=window)
+    table.to_csv(Path(out) / "answers.csv", index=False)
     png = predict.plot_curve(removal, q, found, Path(out) / "removal_vs_time.png")
     (Path(out) / "answer.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -29,7 +29,8 @@ and that run's wall time from this one's.
 One module per concern: :mod:`.question` (the question, its runs' options, its flags and
 extrapolations), :mod:`.terms` (the acceleration's error, the slope, the parameters' shifts),
 :mod:`.curve` (the runs' curve and its re-weighted demand), :mod:`.time_to_target`
-(:class:`Answer`, :func:`answer`), :mod:`.wall` (a target not reached: the time and wall time
+(:class:`Answer`, :func:`answer`), :mod:`.kernel_model` (a time past a short window from the
+kernel-state model: its window, its terms, where it holds), :mod:`.wall` (a target not reached: the time and wall time
 of a run that reaches it), :mod:`.lab` (the lab's AHI) and :mod:`.output` (the lines, table and
 plot); every name is importable from ``tadd_post.predict``.
 """
@@ -43,7 +44,10 @@ from .question import (DEFAULT_SEEDS, DEFAULT_SPEEDUP, DEFAULT_TIME_S, DUMP_EVER
 from .terms import (ACCELERATION_SOURCE, ACCELERATION_STUDY, SLOPE_WINDOW_S, acceleration_error,
                     calibration_parameters, combine, parameter_shifts, slope_at)
 from .curve import demand_curve, grain_removal_of, run_parameters
-from .time_to_target import Answer, answer
+from .time_to_target import Answer, ModelTerms, answer, answer_of
+from .kernel_model import (DEFAULT_WINDOW_S, WINDOW_DUMP_S, WINDOW_RANGE_S, WindowModel,
+                           check_window, dehulled_holds, model_error_pp, model_refusal,
+                           window_variables)
 from .wall import not_reached_line, run_cost, time_needed
 from .lab import lab_ahi, lab_ahi_line, lab_ahi_rel_u, parse_lab_ahi, preset_lab_ahi
 from .output import answer_lines, answer_table, plot_curve, sample_settings, settings_line
@@ -55,6 +59,9 @@ __all__ = ["DEFAULT_SEEDS", "DEFAULT_SPEEDUP", "DEFAULT_TIME_S", "DUMP_EVERY_S",
            "ACCELERATION_SOURCE", "ACCELERATION_STUDY", "SLOPE_WINDOW_S", "acceleration_error",
            "calibration_parameters", "combine", "parameter_shifts", "slope_at",
            "demand_curve", "grain_removal_of", "run_parameters", "Answer", "answer",
+           "ModelTerms", "answer_of", "DEFAULT_WINDOW_S", "WINDOW_DUMP_S", "WINDOW_RANGE_S",
+           "WindowModel", "check_window", "dehulled_holds", "model_error_pp", "model_refusal",
+           "window_variables",
            "not_reached_line", "run_cost", "time_needed", "lab_ahi", "lab_ahi_line",
            "lab_ahi_rel_u", "parse_lab_ahi", "preset_lab_ahi", "answer_lines", "answer_table",
            "plot_curve", "sample_settings", "settings_line"]

@@ -79,6 +79,7 @@ def answer_table(q: Question, found: Sequence[Tuple[str, Answer]]) -> pd.DataFra
                "t_s": a.t_s, "reached": a.reached, "u_total_s": a.u["total"],
                "u_calibration_s": a.u["calibration"], "u_seeds_s": a.u["seeds"],
                "u_acceleration_s": a.u["acceleration"], "u_discrepancy_s": a.u["discrepancy"],
+               "u_kernel_state_s": a.u.get("kernel_state", math.nan),
                "sd_sample_s": a.sd_samples, "n_samples": a.n_samples,
                "slope_pct_per_s": a.slope, "t_end_s": a.t_end, "pct_at_end": a.pct_end,
                "half_width_95_s": a.interval.half_width if a.interval else math.nan,

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 import pandas as pd
@@ -72,6 +72,19 @@ def _gradient(shifts: pd.DataFrame, t0: float) -> Dict[str, float]:
     return g
 
 
+@dataclass
+class ModelTerms:
+    """What the kernel-state model puts in a time's interval (:mod:`.kernel_model`): its own
+    error of % removed (pp, from its validation) and the window's sampling, a function of the
+    time (the bootstrap standard error of % removed over the window's cups and their kernels,
+    pp), each with what it is."""
+
+    error_pp: float
+    error_what: str
+    se_pp: Callable[[float], float]
+    se_what: str
+
+
 def answer(runs: Sequence[Run], grain: str, target: float, speedup: float,
            calibration=None, curve=None, disc: Optional[discrepancy.Discrepancy] = None,
            flags: Sequence[Flag] = (), hull_pct: Optional[float] = None,
@@ -83,12 +96,27 @@ def answer(runs: Sequence[Run], grain: str, target: float, speedup: float,
     :func:`demand_curve` of the runs, its preset in the grains/ of ``deck_path``); ``disc``: the model's discrepancy, widened by the
     ``flags``; ``hull_pct``: the grain's coat, for the coat flag; ``lab_ahi_rel_u``: the lab
     AHI's relative uncertainty where the grain's modulus was fitted to it."""
-    removal = grain_removal_of(runs, grain)
+    per_cup = [runs[0].info.grains_per_cup.get(c) for c in runs[0].info.cups_of(grain)]
+    per_cup = [k for k in per_cup if k]
+    kernels = f"; cups of {np.mean(per_cup):.0f} kernels" if per_cup else ""
+    return answer_of(grain_removal_of(runs, grain), run_parameters(runs), target, speedup,
+                     calibration, (lambda: curve) if curve else
+                     (lambda: demand_curve(runs, grain, deck_path)),
+                     disc, flags, hull_pct, lab_ahi_rel_u, kernels)
+
+
+def answer_of(removal: pd.DataFrame, params: Dict[str, float], target: float, speedup: float,
+              calibration, curve_of: Callable[[], Callable], disc=None,
+              flags: Sequence[Flag] = (), hull_pct: Optional[float] = None,
+              lab_ahi_rel_u: Optional[float] = None, kernels: str = "",
+              model: Optional[ModelTerms] = None) -> Answer:
+    """:func:`answer` from a removal table of replicate cups (``t_s cup grain pct_removed``)
+    made with ``params``; ``curve_of()`` gives its curve re-weighted to other parameters;
+    ``model``: the kernel-state model's terms, where it carried the curve past its window."""
     t_row = answers.time_to_removal(removal, [target]).iloc[0]
     mean = answers.mean_curve(removal)
     t, y = mean["t_s"].to_numpy(float), mean["pct_removed"].to_numpy(float)
     notes = []
-    params = run_parameters(runs)
     cal = _joint(calibration)
     u_par = {}
     if cal is not None:
@@ -110,8 +138,7 @@ def answer(runs: Sequence[Run], grain: str, target: float, speedup: float,
         slope = slope_at(t, y, t0)
         if u_par:
             try:
-                curve = curve or demand_curve(runs, grain, deck_path)
-                shifts = parameter_shifts(curve, params, u_par, target)
+                shifts = parameter_shifts(curve_of(), params, u_par, target)
             except TaddPostError as exc:
                 notes.append(f"the calibration's uncertainty is not carried: {exc}")
     g = _gradient(shifts, t0) if len(shifts) else {}
@@ -136,6 +163,15 @@ def answer(runs: Sequence[Run], grain: str, target: float, speedup: float,
     u_lab = t0 * lab_ahi_rel_u if ok and lab_ahi_rel_u else math.nan
     se = float(t_row["se_replicates"])
     n = int(t_row["n_replicates"])
+    se_what = f"over {n} samples (every cup of every seed); more seeds shrink it"
+    u_model = math.nan
+    if model is not None:
+        # the window's sampling (its cups and kernels resampled) in place of the cups' own
+        # spread, which it holds; the model's own error over the slope, widened by the flags
+        u_model = model.error_pp * factor / slope if ok else math.nan
+        se_pp = model.se_pp(t0) if reached else math.nan
+        if np.isfinite(se_pp) and ok:
+            se, se_what = se_pp / slope, f"{model.se_what}: {se_pp:.2g} pp over the slope"
     terms = [
         Term("parameters, from the experiment's rounding", u_exp,
              "wear_scale and endosperm fitted jointly to sorghum's 60 s line and its weighed "
@@ -153,16 +189,17 @@ def answer(runs: Sequence[Run], grain: str, target: float, speedup: float,
         Term("acceleration", u_acc,
              f"wear_speedup {speedup:g}: {100 * acceleration_error(speedup):.2g} % of the "
              f"removal ({ACCELERATION_SOURCE})"),
-        Term("standard error of the mean", se,
-             f"over {n} samples (every cup of every seed); more seeds shrink it")]
+        Term("standard error of the mean", se, se_what)]
+    if model is not None:
+        terms.append(Term("kernel-state model's error", u_model,
+                          f"{model.error_pp:.2g} pp: {model.error_what}"
+                          + (f", times {factor:.3g} for the flags" if factor > 1 else "")
+                          + f", over the slope {slope:.3g} %/s"))
     if np.isfinite(u_coat):
         terms.append(Term("past the checked coat", u_coat, "the coat flag's rule"))
     if np.isfinite(u_lab):
         terms.append(Term("lab's AHI", u_lab, f"the modulus fitted to the lab's AHI, "
                           f"{100 * lab_ahi_rel_u:.2g} % of it: times scale with it"))
-    per_cup = [runs[0].info.grains_per_cup.get(c) for c in runs[0].info.cups_of(grain)]
-    per_cup = [k for k in per_cup if k]
-    kernels = f"; cups of {np.mean(per_cup):.0f} kernels" if per_cup else ""
     interval = PredictionInterval(
         t0, "s", [x for x in terms if x.known or x.name.startswith("model")],
         sample_sd=float(t_row["sd_replicates"]), sample_dof=max(n - 1, 1),
@@ -170,7 +207,7 @@ def answer(runs: Sequence[Run], grain: str, target: float, speedup: float,
                      "replicate scatter (weighing, moisture, the sample drawn), which the "
                      "paper does not give" + kernels)) if reached else None
     u = {"calibration": u_cal, "seeds": se, "acceleration": u_acc, "discrepancy": u_disc,
-         "parameters_experiment": u_exp, "parameters_cups": u_cups}
+         "parameters_experiment": u_exp, "parameters_cups": u_cups, "kernel_state": u_model}
     u["total"] = interval.u if interval is not None else math.nan
     if len(shifts):
         shifts = shifts.assign(gradient=[g.get(p_, math.nan) for p_ in shifts["parameter"]])

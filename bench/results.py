@@ -20,7 +20,7 @@ from runner import ROOT, TADD
 
 # of RESULTS.md; the growth figure after its tables
 SECTION_ORDER = ("speed", "overhead", "profile", "parallel", "whole", "acceleration", "growth",
-                 "triangles", "figure", "stiffness", "loads")
+                 "triangles", "figure", "stiffness", "loads", "predict")
 FIGURE_STUDIES = ("growth", "triangles")   # the studies that draw the figure
 HEADER = ["# Benchmark results", "",
           "Written by `bench/bench.py` (`make bench`, options through `BENCH_ARGS`) from the runs it "

@@ -25,7 +25,8 @@ TITLES = {"speed": "## Speed settings", "overhead": "## Overhead of fix abrasive
           "whole": "## The paper's whole experiment: 6 cups, 240 s retention", "acceleration": "## Wear acceleration",
           "growth": "## Growth: grains", "triangles": "## Growth: mesh triangles", "stiffness": "## True stiffness",
           "dehuller": "## Dehuller slice",
-          "loads": "## Cost of the loads"}
+          "loads": "## Cost of the loads",
+          "predict": "## Predict: the whole DEM against a window and the kernel-state model"}
 # words of a file telling the history of its own making
 HISTORY = re.compile(r"session|issue|first version|the deck before|\bearlier\b|\bwas\b|\bnow\b", re.I)
 
@@ -50,6 +51,17 @@ class FakeRuns:
         self.finished.append(run.name)
         return r
 
+    def predict(self, name, work, argv, reuse):
+        """A predict command 'timed': the whole DEM's the longer, the window's answer near it."""
+        k = sum(map(ord, name))
+        full = "--full-dem" in argv
+        self.finished.append(name)
+        wall = 900.0 + k % 7 if full else 60.0 + k % 5
+        return {"name": name, "cmd": "tadd-post predict " + " ".join(argv), "wall": wall,
+                "setup": 10.0, "dehull": wall - 30.0, "loop": wall - 20.0, "reached": True,
+                "t_s": 238.0 + (0.0 if full else k % 3), "half_width": 30.0,
+                "np": 2 if "2" in argv[-1:] else 1, "load": [4.0, 5.0], "reused": False}
+
     def numbers(self, out):
         k = sum(map(ord, str(out.name)))
         return {g: {"rate": 0.043 + k % 3 * 1e-5, "on_disk": 18.0 + k % 4 / 10, "bed_speed": 0.14 + k % 2 / 1000,
@@ -72,6 +84,8 @@ def fake(monkeypatch, tmp_path):
     monkeypatch.setattr(beds, "bed_meshes", lambda work, grains, refine=1, layers=10: (
         work, beds.bed_radius(grains, layers), 264 * refine ** 2))
     monkeypatch.setattr(studies.growth, "tadd_triangles", lambda: 180)
+    monkeypatch.setattr(studies.predict, "variety_deck", lambda work: work / "decks" / "in.tadd")
+    monkeypatch.setattr(studies.predict, "timed_predict", f.predict)
     launcher = tmp_path / "liggghts-abrasion"
     launcher.write_text("")
     monkeypatch.setattr(bench, "LAUNCHER", launcher)

@@ -173,6 +173,7 @@ class WindowModel:
     results: Path = RESULTS
     horizon: float = 0.0
     _sims: Dict[tuple, dict] = field(default_factory=dict, repr=False)
+    _curves: Dict[tuple, pd.DataFrame] = field(default_factory=dict, repr=False)
 
     def __post_init__(self):
         from .. import kernel_state as ks
@@ -189,6 +190,9 @@ class WindowModel:
         if not 0 < self.hull < 1:
             raise PredictError(f"{self.runs[0].run_dir}: {key} {self.hull:g}: the model needs "
                                "a coat between 0 and 1 of the kernel")
+        from ..kernel_state import demand_matrix
+        self._cups = [(f"{cup}@{run}",) + demand_matrix(self.window, run, cup)[:3]
+                      for (run, cup), _ in self.window.groupby(["run", "cup"], sort=True)]
 
     @property
     def t_window(self) -> float:
@@ -197,13 +201,9 @@ class WindowModel:
     def _inside(self, params) -> pd.DataFrame:
         """Each cup's % removed at the window's dumps: the DEM's demand through the hull
         rule."""
-        from ..kernel_state import demand_matrix
-        rows = []
-        for (run, cup), _ in self.window.groupby(["run", "cup"], sort=True):
-            t, D, m0, _, _ = demand_matrix(self.window, run, cup)
-            rows.append(pd.DataFrame({"t_s": t, "cup": f"{cup}@{run}", "grain": self.grain,
-                                      "pct_removed": _cup_pct(D.T, m0, params, self.hull)}))
-        return pd.concat(rows, ignore_index=True)
+        return pd.concat([pd.DataFrame({"t_s": t, "cup": label, "grain": self.grain,
+                                        "pct_removed": _cup_pct(D.T, m0, params, self.hull)})
+                          for label, t, D, m0 in self._cups], ignore_index=True)
 
     def simulation(self, params: Dict[str, float], bootstrap: int = 0) -> dict:
         """The Monte Carlo at ``params`` to :attr:`horizon` (same seed at every parameter:
@@ -224,12 +224,16 @@ class WindowModel:
         """% removed of each cup (a replicate, CUP@RUN): the DEM's inside the window, the
         model's past it, to :attr:`horizon`."""
         params = dict(self.params if params is None else params)
+        key = (params["wear_scale"], params["endosperm"], self.horizon)
+        if key in self._curves:
+            return self._curves[key]
         sim = self.simulation(params)["curves"]
         past = sim[sim["t_s"] > self.t_window + 1e-9]
         past = pd.DataFrame({"t_s": past["t_s"], "cup": past["cup"].astype(str) + "@"
                              + past["run"].astype(str), "grain": self.grain,
                              "pct_removed": past["pct_removed"]})
-        return pd.concat([self._inside(params), past], ignore_index=True)
+        self._curves[key] = pd.concat([self._inside(params), past], ignore_index=True)
+        return self._curves[key]
 
     def reach(self, target: float) -> None:
         """Carry the model until its mean curve reaches ``target`` % (a horizon from the
@@ -243,7 +247,7 @@ class WindowModel:
         need = min(target, coat) / rate
         if target > coat:
             need += (target - coat) / (rate * max(self.params["endosperm"], 1e-3))
-        self.horizon = max(self.horizon, min(MAX_TIME_S, 1.3 * need + 10.0),
+        self.horizon = max(self.horizon, min(MAX_TIME_S, math.ceil(1.3 * need + 10.0)),
                            self.t_window + STEP_S)
         while True:
             mean = self.simulation(self.params)["mean"]

@@ -2,8 +2,8 @@
 on the runs' grain dumps (a short unaccelerated window, dumps every 0.1 s, the first --window s
 of dehulling) and carried by Monte Carlo to T s: per grain the % removed and % dehulled
 against time, with their bootstrap standard errors (over the cups and their kernels), and the
-fitted rate model. Not validated for use in predict: validation/kernel_state/README.md says
-where it holds."""
+fitted rate model. validation/kernel_state/README.md says where it holds; tadd-post predict
+answers from it past a short window there (docs/analysis.md)."""
 
 from __future__ import annotations
 

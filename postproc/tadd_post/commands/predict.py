@@ -1,6 +1,13 @@
 """tadd-post predict GRAIN [--rpm RPM] [--target PCT]: how long must the TADD run to remove PCT %
 of GRAIN at RPM, and how sure is that?
 
+By default runs a --window s unaccelerated window of dehulling (5-15 s, default 10, grain dumps
+every 0.1 s) and carries it to PCT % by the kernel-state model (docs/kernel_state.md), whose own
+error (validation/kernel_state/results.csv) and bootstrap join the interval as named terms; % of
+kernels dehulled past the window only where that validation holds (sorghum). A disk speed other
+than the validated, breakage on or another -var than sample_mass, grains, shear_modulus go to the
+whole DEM instead, as --full-dem does:
+
 Runs decks/in.tadd with every cup of the mill filled with the grain, at the committed
 calibration (decks/calibration.in), for --seeds replicate seeds, each --time s of the experiment
 simulated in --time/--speedup s (wear_speedup: the acceleration study of bench/RESULTS.md says

@@ -121,6 +121,19 @@ def test_dehulled_past_the_window_only_where_the_validation_holds():
     assert not holds and "validated for millet, sorghum only, not variety" in why
 
 
+def test_a_window_shorter_than_asked_or_accelerated_is_refused(tmp_path):
+    with pytest.raises(predict.PredictError, match=r"--window 15: the runs hold 10 s of "
+                                                   r"dehulling"):
+        predict.WindowModel([_window(tmp_path)], "sorghum", 15.0)
+    x4 = Run(write_synthetic_grain_run(
+        tmp_path / "x4", {1: "sorghum"}, lambda k, i, t: 1e-4 * np.asarray(t, float),
+        {1: [2e-5] * 8}, scale=S, hull={1: H}, endosperm=E, t_end=40.0, dump_dt=0.4,
+        speedup=4.0))
+    with pytest.raises(predict.PredictError, match=r"wear_speedup 4: the kernel-state model is "
+                                                   r"fitted on an unaccelerated window"):
+        predict.WindowModel([x4], "sorghum", 10.0)
+
+
 @pytest.mark.parametrize("window", [4.9, 15.5, 0.5])
 def test_window_lengths_outside_the_validated_refused(window):
     with pytest.raises(predict.PredictError, match=rf"--window {window:g}: the kernel-state "

@@ -177,8 +177,16 @@ class WindowModel:
 
     def __post_init__(self):
         from .. import kernel_state as ks
+        for r in self.runs:
+            if r.info.speedup != 1:
+                raise PredictError(f"{r.run_dir}: wear_speedup {r.info.speedup:g}: the "
+                                   "kernel-state model is fitted on an unaccelerated window "
+                                   "(a run of --full-dem answers with --full-dem)")
         self.window = ks.window_demand(self.runs, t_max=self.window_s)
         self.state = ks.estimate(self.window, self.grain)
+        if self.state.window_s < self.window_s - WINDOW_DUMP_S / 2:
+            raise PredictError(f"--window {self.window_s:g}: the runs hold "
+                               f"{self.state.window_s:g} s of dehulling")
         self.params = run_parameters(self.runs)
         info = self.runs[0].info
         key = f"hull_cup{info.cups_of(self.grain)[0]}"

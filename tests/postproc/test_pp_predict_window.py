@@ -180,7 +180,7 @@ def test_the_window_run_s_options(tmp_path, capsys):
     text = capsys.readouterr().out
     run = [l for l in text.splitlines() if "liggghts-abrasion" in l]
     assert len(run) == 1 and "-var retention 5 -var wear_speedup 1" in run[0]
-    assert "-var dump_every 0.1" in run[0]
+    assert "-var dump_every 0.1" in run[0] and "-var output_every 0.5" in run[0]
     assert "a window of 5 s of dehulling unaccelerated" in text
 
 

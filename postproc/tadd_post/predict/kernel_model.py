@@ -41,8 +41,9 @@ from .time_to_target import Answer, ModelTerms, answer_of
 WINDOW_RANGE_S = (5.0, 15.0)
 #: predict's window by default: the middle one the validation checked
 DEFAULT_WINDOW_S = 10.0
-#: the window's grain dumps (s): the validation's (the model's rate bin)
-WINDOW_DUMP_S = 0.1
+#: the window's grain dumps and removal table (s): the validation's (the dumps the model's rate
+#: bin, the table the deck's default, a whole number of dumps)
+WINDOW_DUMP_S, WINDOW_OUTPUT_S = 0.1, 0.5
 #: the Monte Carlo's clones of each kernel and its bootstrap replicates: the validation's
 CLONES, BOOTSTRAP = 16, 40
 #: the model's time step (s) and the longest experiment time it is carried to
@@ -150,7 +151,9 @@ def window_variables(q: Question, seed: int, cups: int, window_s: float) -> Dict
     w = Question(grain=q.grain, rpm=q.rpm, target_pct=q.target_pct, time_s=window_s,
                  seeds=q.seeds, speedup=1.0, extra=dict(q.extra))
     out = run_variables(w, seed, cups)
-    out["dump_every"] = f"{WINDOW_DUMP_S:g}"
+    # the dehulling's clock starts on a whole output interval: one that is a whole number of
+    # dumps keeps every dump on the window's 0.1 s grid from its first
+    out.update(dump_every=f"{WINDOW_DUMP_S:g}", output_every=f"{WINDOW_OUTPUT_S:g}")
     return out
 
 

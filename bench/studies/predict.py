@@ -70,9 +70,12 @@ def timed_predict(name: str, work: Path, argv: list, reuse: bool) -> dict:
     if reuse and store.is_file():
         r = json.loads(store.read_text())
         if r.get("cmd") == " ".join(cmd):
-            r["reused"] = r["made"]
+            r["reused"] = r["made"] + (f" at commit {r['commit']}" if r.get("commit") else "") \
+                + (f"; {r['note']}" if r.get("note") else "")
             return r
     shutil.rmtree(out, ignore_errors=True)
+    from results import commit
+    made_at = commit()
     load0 = os.getloadavg()[0]
     print(f"[bench] {name}: {' '.join(cmd)}", flush=True)
     t0 = time.monotonic()
@@ -89,7 +92,8 @@ def timed_predict(name: str, work: Path, argv: list, reuse: bool) -> dict:
          "half_width": float(first["half_width_95_s"]), "reached": bool(first["reached"]),
          "np": int(argv[argv.index("--np") + 1]) if "--np" in argv else 1,
          "load": [load0, os.getloadavg()[0]],
-         "made": f"{dt.datetime.now(dt.timezone.utc):%Y-%m-%d %H:%M UTC}", "reused": False}
+         "made": f"{dt.datetime.now(dt.timezone.utc):%Y-%m-%d %H:%M UTC}", "commit": made_at,
+         "reused": False}
     store.write_text(json.dumps(r, indent=1))
     return r
 

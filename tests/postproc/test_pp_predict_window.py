@@ -118,7 +118,10 @@ def test_dehulled_past_the_window_only_where_the_validation_holds():
                                  "misses millet's % dehulled by ~4 pp "
                                  "(validation/kernel_state/README.md)")
     holds, why = predict.dehulled_holds("variety", 10.0)
-    assert not holds and "validated for millet, sorghum only, not variety" in why
+    assert not holds and why == ("not answered beyond the window: the kernel-state model's % "
+                                 "dehulled was checked against the DEM for millet and sorghum "
+                                 "only (met for sorghum), not variety "
+                                 "(validation/kernel_state/README.md)")
 
 
 def test_a_window_shorter_than_asked_or_accelerated_is_refused(tmp_path):

@@ -118,9 +118,12 @@ def dehulled_holds(grain: str, window_s: float, path: Path = RESULTS) -> Tuple[b
     whose validation met its target at every time (:data:`REFERENCE` runs)."""
     d = validation_rows(path)
     if (d["grain"] == grain).sum() == 0:
+        met = sorted(g for g, x in d.groupby("grain")
+                     if x["dehulled_ok"].astype(str).str.lower().eq("true").all())
         return False, (f"not answered beyond the window: the kernel-state model's % dehulled "
-                       f"was validated for {', '.join(sorted(d['grain'].unique()))} only, not "
-                       f"{grain} ({README_SOURCE})")
+                       f"was checked against the DEM for "
+                       f"{' and '.join(sorted(d['grain'].unique()))} only (met for "
+                       f"{' and '.join(met) or 'neither'}), not {grain} ({README_SOURCE})")
     g, _ = _rows_of(d, grain, window_s)
     if g["dehulled_ok"].astype(str).str.lower().eq("true").all():
         return True, ""

@@ -9,6 +9,7 @@ import csv
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.optimize import brentq
 
@@ -23,7 +24,7 @@ from tadd_post.runs import Run
 S, E, H, T = 5.0, 0.2, 0.08, 10.0
 C = {1: 0.9e-4, 2: 1.0e-4, 3: 1.1e-4, 4: 0.95e-4, 5: 1.05e-4, 6: 1.0e-4}
 TARGET = 5.0      # %: inside every cup's coat (8 %)
-RESULTS = REPO / "validation" / "kernel_state" / "results.csv"
+RESULTS = REPO / "validation" / "kernel_state" / "size_form.csv"
 # equal kernels at equal rates: the estimator's autocorrelation is 0 / 0 (no spread to correlate)
 pytestmark = pytest.mark.filterwarnings("ignore:invalid value encountered in divide")
 
@@ -70,7 +71,7 @@ def test_a_synthetic_window_carried_to_the_target_against_the_closed_form(tmp_pa
     err = _largest_diff("sorghum", 10.0, want)
     assert a.u["kernel_state"] == pytest.approx(err / a.slope, rel=1e-9)
     term = next(t for t in a.interval.terms if t.name == "kernel-state model's error")
-    assert "validation/kernel_state/results.csv" in term.what
+    assert "validation/kernel_state/size_form.csv" in term.what
     # the sampling: the bootstrap of the window's cups and kernels, in the named term
     se = next(t for t in a.interval.terms if t.name == "standard error of the mean")
     assert "a bootstrap over its 6 cups" in se.what and se.size > 0
@@ -88,8 +89,8 @@ def test_the_constant_rate_kernel_beside_the_shrinking_one(tmp_path):
 
 def _largest_diff(grain, window, horizon):
     with open(RESULTS) as fh:
-        rows = [r for r in csv.DictReader(fh) if r["grain"] == grain and r["against"] == "full"
-                and float(r["window_s"]) == window]
+        rows = [r for r in csv.DictReader(fh) if r["grain"] == grain and r["against"] in ("full", "long")
+                and r["size_form"] == "curved" and float(r["window_s"]) == window]
     first = min(float(r["t_s"]) for r in rows)
     return max(abs(float(r["diff_removed"])) for r in rows
                if float(r["t_s"]) <= max(horizon, first))
@@ -102,7 +103,7 @@ def test_the_model_s_error_is_the_committed_validation_s(grain, window, horizon)
     got, what = predict.model_error_pp(grain, horizon, window)
     assert got == pytest.approx(_largest_diff(grain, window, horizon), rel=1e-12)
     assert got < 0.02      # the README's verdict: 0.018 pp at most
-    assert "validation/kernel_state/results.csv" in what
+    assert "validation/kernel_state/size_form.csv" in what
 
 
 def test_a_grain_the_validation_did_not_check_takes_every_grain_s_error():
@@ -111,16 +112,26 @@ def test_a_grain_the_validation_did_not_check_takes_every_grain_s_error():
     assert got == pytest.approx(both) and "variety not validated" in what
 
 
-def test_dehulled_past_the_window_only_where_the_validation_holds():
+def test_dehulled_past_the_window_only_where_the_validation_holds(tmp_path):
+    # the curved size term met the 2 pp target for both grains at every window
     assert predict.dehulled_holds("sorghum", 10.0) == (True, "")
-    holds, why = predict.dehulled_holds("millet", 10.0)
-    assert not holds and why == ("not answered beyond the window: the kernel-state model "
-                                 "misses millet's % dehulled by ~4 pp "
-                                 "(validation/kernel_state/README.md)")
+    assert predict.dehulled_holds("millet", 10.0) == (True, "")
     holds, why = predict.dehulled_holds("variety", 10.0)
     assert not holds and why == ("not answered beyond the window: the kernel-state model's % "
                                  "dehulled was checked against the DEM for millet and sorghum "
-                                 "only (met for sorghum), not variety "
+                                 "only (met for millet and sorghum), not variety "
+                                 "(validation/kernel_state/README.md)")
+    # a grain whose validation missed is told by how much, from the table's own rows: the
+    # power law's millet rows relabelled as the model's form
+    d = pd.read_csv(RESULTS)
+    power = d[d["size_form"] == "power"].assign(size_form="curved")
+    path = tmp_path / "size_form.csv"
+    power.to_csv(path, index=False)
+    miss = power[(power["grain"] == "millet") & (power["window_s"] == 10.0)]
+    holds, why = predict.dehulled_holds("millet", 10.0, path)
+    assert not holds and why == ("not answered beyond the window: the kernel-state model "
+                                 f"misses millet's % dehulled by "
+                                 f"~{miss['diff_dehulled'].abs().max():.0f} pp "
                                  "(validation/kernel_state/README.md)")
 
 

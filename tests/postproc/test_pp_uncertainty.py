@@ -175,6 +175,24 @@ def test_coverage_of_the_committed_results():
     assert not ((cov["held_out"] == "sorghum 240 s") & (cov["t_s"] == 240.0)).any()
 
 
+def test_the_kernel_state_model_s_error_joins_each_interval_as_a_known_term():
+    pts = coverage.held_out_points(results.read_removal_rows(), experiments.load(PAPER_DATA).removal,
+                                   parameters.joint_calibration())
+    plain = coverage.coverage(pts)
+    e = 0.3     # pp: as large as the discrepancy, so that the change shows
+    more = coverage.coverage(pts, model_error=lambda grain, t: e)
+    assert (more["u_model_pp"] == e).all()
+    for a, b in zip(plain.itertuples(), more.itertuples()):
+        rest = math.sqrt(a.u_exp_pp ** 2 + a.u_pred_pp ** 2 + a.se_pp ** 2 + e ** 2)
+        k, _ = discrepancy.coverage_factor({"known": rest, "discrepancy": a.sigma_pp},
+                                           {"discrepancy": a.dof})
+        assert b.half_width_pp == pytest.approx(k * math.sqrt(rest ** 2 + a.sigma_pp ** 2))
+        assert b.half_width_pp > a.half_width_pp
+    # predict's own term, from the committed validation: far below every discrepancy
+    err = coverage.kernel_state_error()
+    assert 0 < err("millet", 240.0) < 0.05 and 0 < err("sorghum", 60.0) < 0.05
+
+
 def test_the_committed_coverage_section_is_current():
     data = experiments.load(PAPER_DATA)
     text = "\n".join(coverage.markdown(coverage.build(), data.removal, data)) + "\n"

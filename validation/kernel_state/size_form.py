@@ -72,6 +72,7 @@ def intervals(long_window: pd.DataFrame, grain: str) -> pd.DataFrame:
     piv = d.pivot_table(index=["cup", "id"], columns="t_s", values="demand")
     first = d.drop_duplicates(["cup", "id"]).set_index(["cup", "id"]).loc[piv.index]
     ts = piv.columns.to_numpy(float)
+    prev = None
     for a, b in INTERVALS:
         if b > ts.max() + 1e-6:
             continue
@@ -84,9 +85,23 @@ def intervals(long_window: pd.DataFrame, grain: str) -> pd.DataFrame:
             lm.append(np.log(g.to_numpy(float) / g.mean()))
         lr, lm = np.concatenate(lr), np.concatenate(lm)
         slope, b2, c2, c2_se = size_fit(lr, lm)
+        # the smallest and the largest tenth of the kernels: their mean rate over the straight
+        # line's; and each kernel's residual beyond the parabola against the last interval's
+        x = np.exp(lm)
+        line = np.exp(slope * lr)
+        line *= x.mean() / line.mean()
+        lo, hi = lr <= np.quantile(lr, 0.1), lr >= np.quantile(lr, 0.9)
+        resid = lm - (np.polyval([c2, b2, 0.0], lr))
+        resid -= resid.mean()
         rows.append({"grain": grain, "from_s": ta, "to_s": tb, "kernels": len(lr),
                      "beta_power": slope + 3.0, "curved_slope": b2, "curvature": c2,
-                     "curvature_se": c2_se})
+                     "curvature_se": c2_se,
+                     "smallest_tenth_over_line": float(x[lo].mean() / line[lo].mean()),
+                     "largest_tenth_over_line": float(x[hi].mean() / line[hi].mean()),
+                     "largest_tenth_sd": float(x[hi].std(ddof=1)),
+                     "residual_corr_previous": float(np.corrcoef(resid, prev)[0, 1])
+                     if prev is not None else np.nan})
+        prev = resid
     return pd.DataFrame(rows)
 
 
@@ -103,9 +118,11 @@ def compare(state, params, hull, times, dem_rows, clones, bootstrap, seed):
         tol = max(0.1, 2.0 * float(r["se_removed"]))
         dr = m.loc[t, "pct_removed"] - r["dem_removed"]
         dd = m.loc[t, "pct_dehulled"] - r["dem_dehulled"]
-        out.append({"t_s": t, "model_removed": m.loc[t, "pct_removed"],
+        out.append({"t_s": t, "n_dem_cups": int(r["n"]),
+                    "model_removed": m.loc[t, "pct_removed"],
                     "model_se_removed": m.loc[t].get("se_removed", np.nan),
-                    "dem_removed": r["dem_removed"], "diff_removed": dr, "tol_removed": tol,
+                    "dem_removed": r["dem_removed"], "dem_se_removed": r["se_removed"],
+                    "diff_removed": dr, "tol_removed": tol,
                     "removed_ok": bool(abs(dr) <= tol),
                     "model_dehulled": m.loc[t, "pct_dehulled"],
                     "model_se_dehulled": m.loc[t].get("se_dehulled", np.nan),
@@ -133,7 +150,7 @@ def main(argv=None):
                                  args.clones, args.bootstrap, seed=int(T))
                 for g in got:
                     rows.append({"grain": grain, "window_s": T, "size_form": form,
-                                 "against": f"full runs, seeds {seeds} (dem.csv)",
+                                 "against": "full", "window_seeds": seeds,
                                  "curvature": st.size_c, "curvature_se": st.size_c_se, **g})
     inter = []
     if args.long:
@@ -156,7 +173,8 @@ def main(argv=None):
                     for g in got:
                         end = g["t_s"] == TIMES[-1] and len(dh)
                         rows.append({"grain": grain, "window_s": T, "size_form": form,
-                                     "against": f"its own run ({run.run_dir.name})",
+                                     "against": "long",
+                                     "window_seeds": str(run.info.extra.get("seed")),
                                      "curvature": st.size_c, "curvature_se": st.size_c_se,
                                      **g,
                                      "ks_hull_left": study.ks(model_hull, dh) if end else np.nan,
@@ -184,7 +202,9 @@ def write_md(path, t):
             continue
         ks = (f"{r.ks_hull_left:.3f} ({r.ks_5pct:.3f})"
               if "ks_hull_left" in r and np.isfinite(r.get("ks_hull_left", np.nan)) else "")
-        lines.append(f"| {r.grain} | {r.against} | {r.window_s:g} | {r.size_form} | "
+        ref = (f"full runs, seeds {r.window_seeds} (dem.csv)" if r.against == "full"
+               else f"its own run, seed {r.window_seeds}")
+        lines.append(f"| {r.grain} | {ref} | {r.window_s:g} | {r.size_form} | "
                      f"{r.curvature:.2f} +- {r.curvature_se:.2f} | {r.t_s:g} | "
                      f"{r.model_removed:.3f} +- {r.model_se_removed:.3f} | {r.dem_removed:.3f} | "
                      f"{r.diff_removed:+.3f} | {r.model_dehulled:.1f} +- "
@@ -204,8 +224,9 @@ def plot(path, t):
         for j, form in enumerate(SIZE_FORMS):
             r = m[(m["against"] == ref) & (m["size_form"] == form)].sort_values("window_s")
             x = r["window_s"] + (i * 2 + j - 1.5) * 0.3
+            name = "the full runs (seeds 1-3)" if ref == "full" else "its own long run"
             ax.errorbar(x, r["diff_dehulled"], yerr=r["model_se_dehulled"], fmt="os"[j],
-                        label=f"{form}, against {ref}", capsize=3)
+                        label=f"{form}, against {name}", capsize=3)
     ax.axhspan(-2, 2, color="0.9", label="target: within 2 pp")
     ax.axhline(0, color="0.5", lw=0.8)
     ax.set_xlabel("window, s of dehulling")

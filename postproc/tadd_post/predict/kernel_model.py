@@ -50,12 +50,16 @@ CLONES, BOOTSTRAP = 16, 40
 STEP_S, MAX_TIME_S = 1.0, 3600.0
 #: -var options the model carries (the sample, the modulus: both in the window's demand)
 MODEL_VARS = ("sample_mass", "grains", "shear_modulus")
-#: the committed validation of the model against unaccelerated full DEM runs
-RESULTS = paths.SOURCE_ROOT / "validation" / "kernel_state" / "results.csv"
-RESULTS_SOURCE = "validation/kernel_state/results.csv"
+#: the committed validation of the model against unaccelerated full DEM runs, per form of
+#: the size term (validation/kernel_state/size_form.py), and the form predict's model takes:
+#: the curved one, which met the targets (its README, "The size term's shape")
+RESULTS = paths.SOURCE_ROOT / "validation" / "kernel_state" / "size_form.csv"
+RESULTS_SOURCE = "validation/kernel_state/size_form.csv"
+MODEL_SIZE_FORM = "curved"
 README_SOURCE = "validation/kernel_state/README.md"
-#: the reference the validation's verdict takes (its README: the unaccelerated runs)
-REFERENCE = "full"
+#: the references of the validation's verdict (its README: the unaccelerated runs): the full
+#: runs of the windows' seeds, and a long run that is its own window
+REFERENCES = ("full", "long")
 
 
 def check_window(window_s: float) -> float:
@@ -69,19 +73,21 @@ def check_window(window_s: float) -> float:
 
 
 def validation_rows(path: Path = RESULTS) -> pd.DataFrame:
-    """The validation's rows against the unaccelerated full DEM (:data:`REFERENCE`)."""
+    """The validation's rows of the model's size term against the unaccelerated DEM
+    (:data:`REFERENCES`)."""
     try:
         d = pd.read_csv(path)
     except OSError:
         raise PredictError(f"{path}: the kernel-state model's validation results are missing "
                            "(they ship with the source tree); give --full-dem") from None
-    need = {"grain", "window_s", "t_s", "against", "diff_removed", "diff_dehulled",
-            "dehulled_ok"}
+    need = {"grain", "window_s", "t_s", "against", "size_form", "diff_removed",
+            "diff_dehulled", "dehulled_ok"}
     if not need <= set(d.columns):
         raise PredictError(f"{path}: lacks the columns {', '.join(sorted(need - set(d.columns)))}")
-    d = d[d["against"] == REFERENCE]
+    d = d[d["against"].isin(REFERENCES) & (d["size_form"] == MODEL_SIZE_FORM)]
     if d.empty:
-        raise PredictError(f"{path}: no row against the {REFERENCE} DEM")
+        raise PredictError(f"{path}: no row of the {MODEL_SIZE_FORM} size term against the "
+                           f"unaccelerated DEM ({', '.join(REFERENCES)})")
     return d
 
 
@@ -115,11 +121,12 @@ def model_error_pp(grain: str, horizon_s: float, window_s: float,
 
 def dehulled_holds(grain: str, window_s: float, path: Path = RESULTS) -> Tuple[bool, str]:
     """(holds, why not): the model's % dehulled is answered past the window only for a grain
-    whose validation met its target at every time (:data:`REFERENCE` runs)."""
+    whose validation met its target at every time (:data:`REFERENCES` runs)."""
     d = validation_rows(path)
     if (d["grain"] == grain).sum() == 0:
-        met = sorted(g for g, x in d.groupby("grain")
-                     if x["dehulled_ok"].astype(str).str.lower().eq("true").all())
+        met = sorted(g for g in d["grain"].unique()
+                     if _rows_of(d, g, window_s)[0]["dehulled_ok"].astype(str).str.lower()
+                     .eq("true").all())
         return False, (f"not answered beyond the window: the kernel-state model's % dehulled "
                        f"was checked against the DEM for "
                        f"{' and '.join(sorted(d['grain'].unique()))} only (met for "
@@ -189,7 +196,7 @@ class WindowModel:
                                    "kernel-state model is fitted on an unaccelerated window "
                                    "(a run of --full-dem answers with --full-dem)")
         self.window = ks.window_demand(self.runs, t_max=self.window_s)
-        self.state = ks.estimate(self.window, self.grain)
+        self.state = ks.estimate(self.window, self.grain, size_form=MODEL_SIZE_FORM)
         if self.state.window_s < self.window_s - WINDOW_DUMP_S / 2:
             raise PredictError(f"--window {self.window_s:g}: the runs hold "
                                f"{self.state.window_s:g} s of dehulling")

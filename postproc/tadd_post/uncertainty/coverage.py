@@ -108,23 +108,38 @@ def held_out_points(rows: pd.DataFrame, exp: pd.DataFrame,
     return df
 
 
-def coverage(points: pd.DataFrame, level: float = discrepancy.LEVEL) -> pd.DataFrame:
+def coverage(points: pd.DataFrame, level: float = discrepancy.LEVEL,
+             model_error=None) -> pd.DataFrame:
     """Each held-out point with its interval: the columns of :func:`held_out_points` and
     ``sigma_pp dof u_pp k half_width_pp lo_pct hi_pct covered``, the discrepancy estimated
-    without the point's held-out series."""
+    without the point's held-out series. ``model_error(grain, t_s)`` (pp), when given, is one
+    more known term: the kernel-state model's error of a prediction past a short window
+    (:func:`kernel_state_error`)."""
     rows = []
     for held, d in points.groupby("held_out", sort=True):
         disc = discrepancy.estimate(points, without=held)
         for r in d.itertuples(index=False):
-            rest = math.sqrt(r.u_exp_pp ** 2 + r.u_pred_pp ** 2 + r.se_pp ** 2)
+            e = float(model_error(r.grain, r.t_s)) if model_error is not None else 0.0
+            rest = math.sqrt(r.u_exp_pp ** 2 + r.u_pred_pp ** 2 + r.se_pp ** 2 + e ** 2)
             terms = {"known": rest, "discrepancy": disc.sigma_pp}
             k, _nu = discrepancy.coverage_factor(terms, {"discrepancy": disc.dof}, level)
             u = math.sqrt(rest ** 2 + (disc.sigma_pp if np.isfinite(disc.sigma_pp) else 0) ** 2)
             half = k * u
-            rows.append({**r._asdict(), "sigma_pp": disc.sigma_pp, "dof": disc.dof, "u_pp": u,
+            extra = {"u_model_pp": e} if model_error is not None else {}
+            rows.append({**r._asdict(), **extra, "sigma_pp": disc.sigma_pp, "dof": disc.dof,
+                         "u_pp": u,
                          "k": k, "half_width_pp": half, "lo_pct": r.pred_pct - half,
                          "hi_pct": r.pred_pct + half, "covered": bool(abs(r.diff_pp) <= half)})
     return pd.DataFrame(rows)
+
+
+def kernel_state_error(window_s: Optional[float] = None):
+    """``(grain, t_s) -> pp``: the kernel-state model's error term of a prediction past a
+    window of ``window_s`` s (predict's default), as predict takes it from the committed
+    validation (:func:`tadd_post.predict.model_error_pp`)."""
+    from .. import predict
+    w = predict.DEFAULT_WINDOW_S if window_s is None else window_s
+    return lambda grain, t_s: predict.model_error_pp(grain, t_s, w)[0]
 
 
 def summary(cov: pd.DataFrame) -> pd.DataFrame:
@@ -171,8 +186,20 @@ def markdown(cov: pd.DataFrame, exp: pd.DataFrame, data=None, command: str = f"`
     n_cov, n = int(cov["covered"].sum()), len(cov)
     lines += ["", f"Reached: {n_cov} of {n} held-out points covered ({100 * n_cov / n:.0f} %), "
               f"{int(s['all_covered'].sum())} of {len(s)} cases wholly; {n_series} independent "
-              f"series; median width of the intervals {_f(2 * float(cov['half_width_pp'].median()))} pp.",
-              "", "| case | t (s) | experiment | predicted | u exp | u param | se cups | "
+              f"series; median width of the intervals {_f(2 * float(cov['half_width_pp'].median()))} pp."]
+    # a prediction past a short window: the same points with the kernel-state model's error
+    points = cov[[c for c in cov.columns if c not in COVERAGE_COLUMNS]]
+    ks_cov = coverage(points, model_error=kernel_state_error())
+    w = _kernel_window()
+    n_ks = int(ks_cov["covered"].sum())
+    grow = float((ks_cov["half_width_pp"] / cov["half_width_pp"].to_numpy()).max()) - 1.0
+    lines += ["", f"Past a short window (predict's default: the kernel-state model fed by {w:g} s "
+              "of dehulling), each interval takes one more known term, the model's error, "
+              "from its committed validation (`validation/kernel_state/size_form.csv`, as "
+              f"`tadd-post predict` takes it: at most {_f(float(ks_cov['u_model_pp'].max()), 2)} "
+              f"pp, added in quadrature): {n_ks} of {n} points covered, no interval more than "
+              f"{100 * grow:.2g} % wider; the model's error is far below the discrepancy."]
+    lines += ["", "| case | t (s) | experiment | predicted | u exp | u param | se cups | "
               "discrepancy | k | 95 % interval | covered |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in cov.itertuples():
         lines.append(f"| {r.case} | {r.t_s:g} | {r.exp_pct:g} | {r.pred_pct:.4g} | "
@@ -194,6 +221,16 @@ def build(report: os.PathLike = results.REPORT, experiments_dir: os.PathLike = E
     exp = (data if data is not None else experiments.load_any(experiments_dir)).removal
     cal = parameters.joint_calibration(calibration, report)
     return coverage(held_out_points(rows, exp, cal))
+
+
+#: the columns :func:`coverage` adds to the points
+COVERAGE_COLUMNS = ("u_model_pp", "sigma_pp", "dof", "u_pp", "k", "half_width_pp", "lo_pct",
+                    "hi_pct", "covered")
+
+
+def _kernel_window() -> float:
+    from .. import predict
+    return predict.DEFAULT_WINDOW_S
 
 
 #: what remakes the section of validation/REPORT.md (the report's own writer)

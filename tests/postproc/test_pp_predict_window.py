@@ -1,9 +1,9 @@
 """tadd-post predict from a short window and the kernel-state model (tadd_post.predict.
 kernel_model): a synthetic window of constant-rate kernels carried to a target against the
 time worked out here in closed form, the model's error term held to the committed validation
-(validation/kernel_state/results.csv, read here on its own), % dehulled past the window only
-where the validation holds, and the window lengths and options it refuses, named. No
-LIGGGHTS."""
+(the curved size term's rows of validation/kernel_state/size_form.csv, read here on its own),
+% dehulled past the window only where the validation holds, and the window lengths and options
+it refuses, named. No LIGGGHTS."""
 
 import csv
 import math

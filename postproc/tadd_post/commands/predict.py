@@ -3,8 +3,9 @@ of GRAIN at RPM, and how sure is that?
 
 By default runs a --window s unaccelerated window of dehulling (5-15 s, default 10, grain dumps
 every 0.1 s) and carries it to PCT % by the kernel-state model (docs/kernel_state.md), whose own
-error (validation/kernel_state/results.csv) and bootstrap join the interval as named terms; % of
-kernels dehulled past the window only where that validation holds (sorghum). A disk speed other
+error (validation/kernel_state/size_form.csv) and bootstrap join the interval as named terms; % of
+kernels dehulled past the window only where that validation holds (both grains from
+10 and 15 s windows). A disk speed other
 than the validated, breakage on or another -var than sample_mass, grains, shear_modulus go to the
 whole DEM instead, as --full-dem does:
 

@@ -84,6 +84,7 @@ def test_slice_meshes_are_where_the_geometry_says():
     ("dt", "1e-3", "-var dt must be in (0, 2e-5]"),
     ("milling", "0", "-var milling must be > 0"),
     ("wear_every", "0", "-var wear_every must be a whole number"),
+    ("kernels_every", "0.001", "-var kernels_every must be 0 (none) or >= out_every"),
     ("mesh_dir", "nowhere", "-var mesh_dir: no nowhere/geometry.in"),
 ])
 def test_bad_slice_options_are_refused_with_the_option_named(tmp_path, name, value, words):

@@ -292,6 +292,8 @@ def plot(revs: pd.DataFrame, verdict: pd.DataFrame, batch: int, out: Path) -> No
             a.axvline(first, color="C3", ls="--", lw=0.8, label="steady from")
             tb = running_mean_band(v[first - 1:], batch)
             a.plot(tb["n"] + first - 1, tb["mean"], color="C3", lw=1, label="running mean from there")
+            a.fill_between(tb["n"] + first - 1, tb["mean"] - 2 * tb["se"], tb["mean"] + 2 * tb["se"],
+                           color="C3", alpha=0.15)
         a.set_xlabel("revolution of the shaft")
         a.set_ylabel(label)
     ax[0].legend(fontsize=7)

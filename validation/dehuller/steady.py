@@ -256,6 +256,25 @@ def zone_table(ki: pd.DataFrame, t0: float) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def torque_balance(run: Path, results: Dict[str, float], t0: float) -> Dict[str, float]:
+    """The charge's torque balance about the shaft over the steady part: the discs and shaft
+    drive it, the barrel and end plates hold it back, and its weight, lifted to the side the
+    discs turn it to (y of its centre of mass > 0), pulls it back by M g y_cm (a steady charge
+    gains no angular momentum, so the four sum to about 0). The kernels' masses at the milling's
+    start (they lose under 0.1 % of it in seconds)."""
+    info = readers.read_key_values(run / "run_info.txt", "run_info file")
+    dt, start = float(info["dt_s"]), int(info["milling_start_step"])
+    mass = study.read_kernels(run, "kernels_start.txt").set_index("id")["mass"]
+    d = readers.read_dump(run / "kernels_every.txt")
+    d = d[(d["step"] - start) * dt >= t0 - 1e-12]
+    d = d.assign(my=d["id"].map(mass) * d["y"])
+    y_cm = float((d.groupby("step")["my"].sum() / mass.sum()).mean())
+    gravity = 9.81 * float(mass.sum()) * y_cm
+    ends = results["torque_end_plates_n_m_mean"]
+    return {"y_cm_m": y_cm, "torque_gravity_n_m": gravity,
+            "torque_balance_n_m": results["torque_driven_n_m_mean"] - results["torque_barrel_n_m_mean"] - ends - gravity}
+
+
 def cost(run: Path, milling_s: float) -> Dict[str, float]:
     """The milling stage's wall time per simulated s (log.liggghts' last Loop time) and, when
     the run folder holds timing.json (study.py's, or {"cpu_s": ..., "wall_s": ...} measured
@@ -355,7 +374,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                "tested_from_revolution": joint["onset"] + 1, "z_torque_driven": joint["z"],
                "revolutions": len(revs), "period_s": period, "charge_kg": charge}
     part = revs[revs["revolution"] >= onset] if steady else revs
-    for q in ("torque_driven_n_m", "torque_barrel_n_m", "power_w", "removal_pct_per_s"):
+    for q in ("torque_driven_n_m", "torque_barrel_n_m", "torque_end_plates_n_m", "power_w", "removal_pct_per_s"):
         results[f"{q}_mean"] = float(part[q].mean())
         results[f"{q}_se"] = batch_means_se(part[q].to_numpy(), args.batch)
     results["power_kw_per_t_held"] = results["power_w_mean"] / 1000 / (charge / 1000)
@@ -363,13 +382,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     for m in list(study.meshes()) + ["kernel_kernel"]:
         results[f"share_{m}"] = float(part[f"removal_{m}_pct_per_s"].sum() / part["removal_pct_per_s"].sum())
     results.update(cost(args.run_dir, float(info["milling_s"])))
-    pd.DataFrame([{"quantity": k, "value": v} for k, v in results.items()]).to_csv(
-        args.out / "steady_results.csv", index=False)
     zones_done = (args.run_dir / "kernels_every.txt").exists()
     if zones_done:
+        results.update(torque_balance(args.run_dir, results, t0 if steady else 0.0))
         ki = kernel_intervals(args.run_dir, geometry(args.geometry), period)
         zt = zone_table(ki, t0 if steady else 0.0)
         zt.to_csv(args.out / "steady_zones.csv", index=False)
+    pd.DataFrame([{"quantity": k, "value": v} for k, v in results.items()]).to_csv(
+        args.out / "steady_results.csv", index=False)
     plot(revs, verdict, args.batch, args.out)
     print(verdict[["quantity", "steady", "steady_from_revolution", "steady_from_s", "mean", "se", "z", "lag1_autocorrelation"]].to_string(index=False))
     print(f"verdict: {'steady' if steady else 'not steady'}"

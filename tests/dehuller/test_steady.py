@@ -187,3 +187,18 @@ def test_an_interval_that_does_not_divide_the_revolution_is_refused(tmp_path):
     write_run(tmp_path / "run", torque=0.03, rate_kg_s=1e-6, lines=10, every=0.015)
     with pytest.raises(Exception, match=r"interval \(0.015 s, -var out_every\) does not divide the revolution \(0.04 s"):
         steady.revolutions(tmp_path / "run")
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["--batch", "0"], "--batch must be >= 1, got 0"),
+    (["--min-revolutions", "3"], "--min-revolutions must be >= 8"),
+    (["--z-max", "0"], "--z-max must be > 0, got 0.0"),
+])
+def test_bad_options_are_refused_with_the_option_named(tmp_path, argv, words):
+    with pytest.raises(SystemExit, match=words):
+        steady.main(argv + ["--run-dir", str(tmp_path), "--out", str(tmp_path)])
+
+
+def test_a_folder_without_a_run_is_refused(tmp_path):
+    with pytest.raises(SystemExit, match="no run_info.txt"):
+        steady.main(["--run-dir", str(tmp_path / "none"), "--out", str(tmp_path)])

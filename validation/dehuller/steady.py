@@ -212,7 +212,7 @@ def zone_of(x: np.ndarray, rho: np.ndarray, r: np.ndarray, g: Dict[str, float]) 
     return zone
 
 
-def kernel_intervals(run: Path, g: Dict[str, float], period: float) -> pd.DataFrame:
+def kernel_intervals(run: Path, g: Dict[str, float]) -> pd.DataFrame:
     """From kernels_every.txt: each kernel over each interval between snapshots: id t_start_s
     t_end_s zone (where it was at the interval's start) rate_pct_per_s (% of its initial mass
     per s)."""
@@ -339,6 +339,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = get_parser().parse_args(argv)
     if args.batch < 1:
         raise SystemExit(f"steady.py: --batch must be >= 1, got {args.batch}")
+    if args.min_revolutions < 8:
+        raise SystemExit(f"steady.py: --min-revolutions must be >= 8 (2 batches in a tail's quarter), got {args.min_revolutions}")
     if args.z_max <= 0:
         raise SystemExit(f"steady.py: --z-max must be > 0, got {args.z_max}")
     if not (args.run_dir / "run_info.txt").exists():
@@ -385,7 +387,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     zones_done = (args.run_dir / "kernels_every.txt").exists()
     if zones_done:
         results.update(torque_balance(args.run_dir, results, t0 if steady else 0.0))
-        ki = kernel_intervals(args.run_dir, geometry(args.geometry), period)
+        ki = kernel_intervals(args.run_dir, geometry(args.geometry))
         zt = zone_table(ki, t0 if steady else 0.0)
         zt.to_csv(args.out / "steady_zones.csv", index=False)
     pd.DataFrame([{"quantity": k, "value": v} for k, v in results.items()]).to_csv(

@@ -215,7 +215,7 @@ def zone_of(x: np.ndarray, rho: np.ndarray, r: np.ndarray, g: Dict[str, float]) 
 def kernel_intervals(run: Path, g: Dict[str, float]) -> pd.DataFrame:
     """From kernels_every.txt: each kernel over each interval between snapshots: id t_start_s
     t_end_s zone (where it was at the interval's start) rate_pct_per_s (% of its initial mass
-    per s)."""
+    per s) removed_kg (in the interval)."""
     path = run / "kernels_every.txt"
     if not path.exists():
         raise FileNotFoundError(f"{path}: no kernel snapshots; run the deck with -var kernels_every S")
@@ -232,22 +232,23 @@ def kernel_intervals(run: Path, g: Dict[str, float]) -> pd.DataFrame:
         span = (b - a) * dt
         frames.append(pd.DataFrame({"id": s0.index.to_numpy(), "t_start_s": (a - start) * dt,
                                     "t_end_s": (b - start) * dt, "zone": zone,
-                                    "rate_pct_per_s": (s1["pct_removed"] - s0["pct_removed"]).to_numpy() / span}))
+                                    "rate_pct_per_s": (s1["pct_removed"] - s0["pct_removed"]).to_numpy() / span,
+                                    "removed_kg": (s1["removed_kg"] - s0["removed_kg"]).to_numpy()}))
     return pd.concat(frames, ignore_index=True)
 
 
 def zone_table(ki: pd.DataFrame, t0: float) -> pd.DataFrame:
     """Per zone (and all), over the intervals that start at or after t0: each kernel-interval's
-    rate statistics, the zone's share of the kernel-intervals and of the removal: tidy zone
-    statistic value."""
+    rate statistics, the zone's share of the kernel-intervals and of the mass removed: tidy
+    zone statistic value."""
     steady = ki[ki["t_start_s"] >= t0 - 1e-12]
-    total = steady["rate_pct_per_s"].sum()
+    total = steady["removed_kg"].sum()
     rows = []
     for zone in ZONES + ("all",):
         part = steady if zone == "all" else steady[steady["zone"] == zone]
         stats = rate_statistics(part["rate_pct_per_s"].to_numpy())
         stats["occupancy"] = len(part) / len(steady) if len(steady) else float("nan")
-        stats["removal_share"] = part["rate_pct_per_s"].sum() / total if total > 0 else float("nan")
+        stats["removal_share"] = part["removed_kg"].sum() / total if total > 0 else float("nan")
         rows += [{"zone": zone, "statistic": k, "value": v} for k, v in stats.items()]
     # each kernel's own rate over the whole steady part, whichever zones it passed
     per_kernel = steady.groupby("id")["rate_pct_per_s"].mean()

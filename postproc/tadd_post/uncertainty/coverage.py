@@ -190,7 +190,8 @@ def markdown(cov: pd.DataFrame, exp: pd.DataFrame, data=None, command: str = f"`
     # a prediction past a short window: the same points with the kernel-state model's error
     points = cov[[c for c in cov.columns if c not in COVERAGE_COLUMNS]]
     ks_cov = coverage(points, model_error=kernel_state_error())
-    w = _kernel_window()
+    from .. import predict     # here: predict imports this package
+    w = predict.DEFAULT_WINDOW_S
     n_ks = int(ks_cov["covered"].sum())
     grow = float((ks_cov["half_width_pp"] / cov["half_width_pp"].to_numpy()).max()) - 1.0
     lines += ["", f"Past a short window (predict's default: the kernel-state model fed by {w:g} s "
@@ -226,11 +227,6 @@ def build(report: os.PathLike = results.REPORT, experiments_dir: os.PathLike = E
 #: the columns :func:`coverage` adds to the points
 COVERAGE_COLUMNS = ("u_model_pp", "sigma_pp", "dof", "u_pp", "k", "half_width_pp", "lo_pct",
                     "hi_pct", "covered")
-
-
-def _kernel_window() -> float:
-    from .. import predict
-    return predict.DEFAULT_WINDOW_S
 
 
 #: what remakes the section of validation/REPORT.md (the report's own writer)

@@ -28,6 +28,7 @@ sys.path.insert(0, str(HERE.parents[1] / "postproc"))
 sys.path.insert(0, str(HERE))
 
 from tadd_post.kernel_state import SIZE_FORMS, estimate, simulate, window_demand  # noqa: E402
+from tadd_post.kernel_state.estimate import parabola_fit                         # noqa: E402
 from tadd_post.runs import Run                                                   # noqa: E402
 
 import kernel_state_study as study                                               # noqa: E402
@@ -54,14 +55,10 @@ def get_parser():
 
 def size_fit(lr, lm):
     """Least squares of log relative rate ``lm`` on log relative radius ``lr``: the power law's
-    slope, and the parabola's slope and curvature with its standard error."""
-    A1 = np.column_stack([np.ones_like(lr), lr])
-    A2 = np.column_stack([np.ones_like(lr), lr, lr ** 2])
-    c1, *_ = np.linalg.lstsq(A1, lm, rcond=None)
-    c2, *_ = np.linalg.lstsq(A2, lm, rcond=None)
-    res = lm - A2 @ c2
-    cov = np.sum(res ** 2) / (len(lm) - 3) * np.linalg.pinv(A2.T @ A2)
-    return float(c1[1]), float(c2[1]), float(c2[2]), float(np.sqrt(cov[2, 2]))
+    slope, and the parabola's slope and curvature with its standard error (the model's own
+    fit, :func:`tadd_post.kernel_state.estimate.parabola_fit`)."""
+    line, *_ = np.linalg.lstsq(np.column_stack([np.ones_like(lr), lr]), lm, rcond=None)
+    return (float(line[1]),) + parabola_fit(lr, lm)
 
 
 def intervals(long_window: pd.DataFrame, grain: str) -> pd.DataFrame:

@@ -110,6 +110,16 @@ def _fit_acf(lags: np.ndarray, acf: np.ndarray, weights: np.ndarray, bin_s: floa
     return best[1:]
 
 
+def parabola_fit(lr: np.ndarray, lm: np.ndarray):
+    """Least squares of ``lm = a + b lr + c lr^2`` (a kernel's log relative rate on its log
+    relative radius): ``(b, c, standard error of c)``."""
+    A = np.column_stack([np.ones_like(lr), lr, lr ** 2])
+    coef, *_ = np.linalg.lstsq(A, lm, rcond=None)
+    res = lm - A @ coef
+    cov = np.sum(res ** 2) / (len(lm) - 3) * np.linalg.pinv(A.T @ A)
+    return float(coef[1]), float(coef[2]), float(np.sqrt(max(cov[2, 2], 0.0)))
+
+
 def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
              form: str = "auto", max_lag_frac: float = 0.5,
              size_form: str = "curved") -> GrainState:
@@ -197,11 +207,7 @@ def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
         slope, se = -3.0, np.nan
     b2, c2, c2_se = slope, 0.0, 0.0
     if size_form == "curved" and ok.sum() > 4 and np.var(lr[ok]) > 0:
-        A = np.column_stack([np.ones(ok.sum()), lr[ok], lr[ok] ** 2])
-        coef, *_ = np.linalg.lstsq(A, lm[ok], rcond=None)
-        res = lm[ok] - A @ coef
-        cov = np.sum(res ** 2) / (ok.sum() - 3) * np.linalg.pinv(A.T @ A)
-        b2, c2, c2_se = float(coef[1]), float(coef[2]), float(np.sqrt(max(cov[2, 2], 0.0)))
+        b2, c2, c2_se = parabola_fit(lr[ok], lm[ok])
     # P and K from var(t) t^2 = P t^2 + 2 K t, past two rate bins (where the fast part has
     # forgotten its start; the ACF says within ~0.2 s in the TADD)
     tg = np.array(sorted(growth))

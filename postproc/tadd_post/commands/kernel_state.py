@@ -63,8 +63,8 @@ def _body(args: argparse.Namespace) -> int:
     runs = [Run(d) for d in args.run_dirs]
     win = ks.window_demand(runs, t_max=args.window)
     info = runs[0].info
-    params = {"wear_scale": float(info.scale),
-              "endosperm": float(info.extra.get("endosperm", "1"))}
+    from ..predict import run_parameters
+    params = run_parameters(runs)
     tables, hulls = [], []
     for grain in info.grain_types:
         st = ks.estimate(win, grain, size_form=args.size_form)

@@ -184,8 +184,9 @@ def estimate(window: pd.DataFrame, grain: str, bin_s: float = DEFAULT_BIN_S,
                                        "r0": r0, "lr0": np.log(r0) - np.log(r0).mean(),
                                        "D_end": D[:, -1], "xbar": xbar}))
         logr.append(np.log(r0) - np.log(r0).mean())
+        # a kernel the window saw gain nothing has no log rate: left out of the size fit
         with np.errstate(divide="ignore"):
-            logm_rates.append(np.log(np.maximum(rate_i, 1e-300)) - np.log(mu))
+            logm_rates.append(np.log(rate_i) - np.log(mu))
     X = np.concatenate(X_all, axis=0)
     v = float(np.mean(X ** 2))
     lags = bin_s * np.arange(1, len(num) + 1)
